@@ -1,0 +1,392 @@
+//! The craft description as data: what a TOML craft file holds, with units and ranges,
+//! and its validation. Body axes: x forward from the CG, z down from the CG (metres).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Result, WiseError};
+
+/// A complete craft description (one TOML file).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CraftConfig {
+    /// Short name, e.g. `wise18`.
+    pub name: String,
+    /// One line about the craft.
+    #[serde(default)]
+    pub description: String,
+    /// Mass and inertia.
+    pub mass: MassConfig,
+    /// Main wing (analytic aerodynamics) and reference geometry.
+    pub wing: WingConfig,
+    /// Horizontal tail and elevator.
+    pub tail: TailConfig,
+    /// Which aerodynamic model to use.
+    #[serde(default)]
+    pub aero: AeroConfig,
+    /// Hull geometry and water-contact parameters.
+    pub hull: HullConfig,
+    /// Engine and propellers.
+    pub propulsion: PropulsionConfig,
+    /// Actuator limits and rates.
+    pub actuators: ActuatorConfig,
+}
+
+/// Mass properties.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MassConfig {
+    /// Take-off mass, kg, in (0, 1e6].
+    pub mass_kg: f64,
+    /// Pitch moment of inertia about the CG, kg·m², in (0, 1e9].
+    pub iyy_kg_m2: f64,
+}
+
+/// Main wing, analytic model with ground effect.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WingConfig {
+    /// Reference (wing) area S, m², > 0.
+    pub area_m2: f64,
+    /// Span b, m, > 0.
+    pub span_m: f64,
+    /// Mean aerodynamic chord c, m, > 0.
+    pub chord_m: f64,
+    /// Incidence of the wing's zero-lift line datum relative to body x, deg, in [−10, 15].
+    pub incidence_deg: f64,
+    /// Zero-lift angle of the section relative to its chord, deg, in [−10, 5].
+    pub zero_lift_alpha_deg: f64,
+    /// Section (2-D) lift-curve slope, 1/rad, in (0, 2π·1.2].
+    pub section_lift_slope_per_rad: f64,
+    /// Oswald span efficiency for induced drag, in (0, 1.2].
+    pub oswald: f64,
+    /// Zero-lift drag of the whole craft out of the water, referred to S, in [0, 0.5].
+    pub cd0: f64,
+    /// Pitching moment about the wing's aerodynamic centre, in [−0.5, 0.5].
+    pub cm0: f64,
+    /// Aerodynamic centre of the wing out of ground effect, m forward of the CG, in [−20, 20].
+    pub ac_x_m: f64,
+    /// Height reference of the wing (its trailing edge): x forward of the CG, m.
+    pub ge_ref_x_m: f64,
+    /// Height reference of the wing: z below the CG, m (negative = above).
+    pub ge_ref_z_m: f64,
+    /// z of the wing's aerodynamic centre below the CG, m (for the moment of axial force).
+    pub ac_z_m: f64,
+    /// Stall angle measured from zero lift, deg, in [5, 40].
+    pub stall_alpha_deg: f64,
+    /// Sharpness of the stall blend, 1/rad, in [5, 100] (Beard & McLain 2012, eq. 4.10).
+    pub stall_sharpness_per_rad: f64,
+    /// Upper limit of the chord-dominated (ram) lift factor as h/c → 0, in [1, 5].
+    pub ram_lift_max_factor: f64,
+    /// Aft shift of the wing's centre of pressure as h/c → 0, chords, in [0, 0.5].
+    pub cp_shift_chords: f64,
+    /// Height over chord at which the shift has fallen to half, in (0, 5].
+    pub cp_shift_half_height: f64,
+    /// Pitch-damping derivative of the wing and hull alone, per unit q̂ = q c /(2V), in [−50, 0].
+    pub cmq_wing: f64,
+}
+
+/// Horizontal tail.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TailConfig {
+    /// Tail area S_t, m², > 0.
+    pub area_m2: f64,
+    /// Tail aspect ratio, in (0, 20].
+    pub aspect_ratio: f64,
+    /// x of the tail's aerodynamic centre forward of the CG, m (negative: aft), in [−50, 0).
+    pub x_m: f64,
+    /// z of the tail below the CG, m (negative: above).
+    pub z_m: f64,
+    /// Incidence relative to body x, deg, in [−15, 15].
+    pub incidence_deg: f64,
+    /// Section lift slope, 1/rad, in (0, 2π·1.2].
+    pub section_lift_slope_per_rad: f64,
+    /// Dynamic-pressure ratio at the tail, in (0, 1.2].
+    pub efficiency: f64,
+    /// Downwash at the tail as a fraction of the far-field value 2 C_L/(π A), in [0, 2].
+    pub downwash_factor: f64,
+    /// Elevator effectiveness dα_t/dδ_e, in [0, 1].
+    pub elevator_effectiveness: f64,
+    /// Tail stall angle from zero lift, deg, in [5, 40].
+    pub stall_alpha_deg: f64,
+    /// Oswald efficiency of the tail, in (0, 1.2].
+    pub oswald: f64,
+}
+
+/// Which aerodynamic model the craft uses.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AeroConfig {
+    /// `"analytic"` (default) or `"table"`.
+    #[serde(default = "default_aero_model")]
+    pub model: String,
+    /// With `model = "table"`: CSV file (relative to the craft file) with columns
+    /// `alpha_deg,h_over_c,elevator_deg,cl,cd,cm` on a full grid; `cm` about the CG.
+    #[serde(default)]
+    pub table_file: Option<String>,
+    /// With `model = "table"`: pitch-damping derivative about the CG per unit q̂ = q c/(2V).
+    #[serde(default)]
+    pub table_cmq: Option<f64>,
+}
+
+impl Default for AeroConfig {
+    /// The analytic model.
+    fn default() -> Self {
+        AeroConfig {
+            model: default_aero_model(),
+            table_file: None,
+            table_cmq: None,
+        }
+    }
+}
+
+fn default_aero_model() -> String {
+    "analytic".to_string()
+}
+
+/// Hull: a vee forebody ahead of the step, a flat afterbody behind it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HullConfig {
+    /// Chine beam b, m, in (0, 20] (Savitsky's reference length).
+    pub beam_m: f64,
+    /// Deadrise of the forebody, deg, in [0, 30] (Savitsky's fits hold to 30°).
+    pub deadrise_deg: f64,
+    /// Step position, m forward of the CG (negative: aft).
+    pub step_x_m: f64,
+    /// Depth of the keel at the step below the CG, m, > 0.
+    pub step_keel_z_m: f64,
+    /// Forebody length from the step to the bow, m, > 0.
+    pub forebody_length_m: f64,
+    /// Angle of the forebody keel to body x, deg, in [0, 15]: the paper's θ_b0.
+    pub bottom_angle_deg: f64,
+    /// Length over which the forebody beam tapers to zero at the bow, m, in [0, forebody].
+    pub bow_taper_length_m: f64,
+    /// Afterbody length from the step to the stern, m, > 0.
+    pub afterbody_length_m: f64,
+    /// Height of the step, m, in [0, 1].
+    pub step_height_m: f64,
+    /// Rise of the afterbody keel towards the stern, deg, in [0, 20].
+    pub afterbody_keel_angle_deg: f64,
+    /// Depth of the hull from the keel at the step to the deck, m, > 0.
+    pub depth_m: f64,
+    /// Heave damping ratio at static float, in [0, 2] (Faltinsen 2005 §9.4.1).
+    pub heave_damping_ratio: f64,
+    /// Roughness allowance added to the friction line, in [0, 0.002] (ITTC: 0.0004).
+    pub roughness_allowance: f64,
+    /// Number of sections for the hydrostatic integration, in [8, 2000].
+    #[serde(default = "default_sections")]
+    pub sections: usize,
+}
+
+fn default_sections() -> usize {
+    120
+}
+
+/// Engine and propellers (paper eqs. 29–30).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PropulsionConfig {
+    /// Shaft power at full throttle, W, > 0.
+    pub power_w: f64,
+    /// Propeller efficiency η, in (0, 1].
+    pub efficiency: f64,
+    /// Speed constant of the thrust law T = η P /(V + V_s), m/s, > 0 (the paper's V_stall).
+    pub speed_constant_ms: f64,
+    /// z of the thrust line below the CG, m (negative: above, a nose-down moment).
+    pub thrust_z_m: f64,
+    /// Inclination of the thrust line to body x, deg, positive up, in [−15, 15].
+    pub thrust_angle_deg: f64,
+    /// Engine (first-order) time constant, s, in (0, 10].
+    pub engine_time_constant_s: f64,
+}
+
+/// Actuator limits and rates.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ActuatorConfig {
+    /// Largest rate of change of the throttle, 1/s, > 0.
+    pub throttle_rate_per_s: f64,
+    /// Most nose-up (trailing edge up) elevator deflection, deg, in [−45, 0].
+    pub elevator_min_deg: f64,
+    /// Most nose-down elevator deflection, deg, in [0, 45].
+    pub elevator_max_deg: f64,
+    /// Largest elevator rate, deg/s, > 0.
+    pub elevator_rate_deg_s: f64,
+    /// Elevator servo time constant, s, in (0, 2].
+    pub elevator_time_constant_s: f64,
+}
+
+/// Collects the fields that fail their range checks, to report the first.
+struct Checker {
+    errors: Vec<WiseError>,
+}
+
+impl Checker {
+    fn range(&mut self, field: &str, v: f64, lo: f64, hi: f64, lo_open: bool) {
+        let ok = v.is_finite() && if lo_open { v > lo } else { v >= lo } && v <= hi;
+        if !ok {
+            let open = if lo_open { "(" } else { "[" };
+            self.errors.push(WiseError::invalid(
+                field,
+                v,
+                format!("a finite number in {open}{lo}, {hi}]"),
+            ));
+        }
+    }
+    fn finite(&mut self, field: &str, v: f64) {
+        if !v.is_finite() {
+            self.errors.push(WiseError::invalid(field, v, "a finite number"));
+        }
+    }
+}
+
+impl CraftConfig {
+    /// Check every field against its documented range. Returns the first offence.
+    pub fn validate(&self) -> Result<()> {
+        let mut c = Checker { errors: Vec::new() };
+        let m = &self.mass;
+        c.range("mass.mass_kg", m.mass_kg, 0.0, 1e6, true);
+        c.range("mass.iyy_kg_m2", m.iyy_kg_m2, 0.0, 1e9, true);
+        let w = &self.wing;
+        c.range("wing.area_m2", w.area_m2, 0.0, 1e4, true);
+        c.range("wing.span_m", w.span_m, 0.0, 200.0, true);
+        c.range("wing.chord_m", w.chord_m, 0.0, 100.0, true);
+        c.range("wing.incidence_deg", w.incidence_deg, -10.0, 15.0, false);
+        c.range("wing.zero_lift_alpha_deg", w.zero_lift_alpha_deg, -10.0, 5.0, false);
+        c.range(
+            "wing.section_lift_slope_per_rad",
+            w.section_lift_slope_per_rad,
+            0.0,
+            7.6,
+            true,
+        );
+        c.range("wing.oswald", w.oswald, 0.0, 1.2, true);
+        c.range("wing.cd0", w.cd0, 0.0, 0.5, false);
+        c.range("wing.cm0", w.cm0, -0.5, 0.5, false);
+        c.range("wing.ac_x_m", w.ac_x_m, -20.0, 20.0, false);
+        c.range("wing.ge_ref_x_m", w.ge_ref_x_m, -50.0, 50.0, false);
+        c.range("wing.ge_ref_z_m", w.ge_ref_z_m, -20.0, 20.0, false);
+        c.range("wing.ac_z_m", w.ac_z_m, -20.0, 20.0, false);
+        c.range("wing.stall_alpha_deg", w.stall_alpha_deg, 5.0, 40.0, false);
+        c.range(
+            "wing.stall_sharpness_per_rad",
+            w.stall_sharpness_per_rad,
+            5.0,
+            100.0,
+            false,
+        );
+        c.range("wing.ram_lift_max_factor", w.ram_lift_max_factor, 1.0, 5.0, false);
+        c.range("wing.cp_shift_chords", w.cp_shift_chords, 0.0, 0.5, false);
+        c.range("wing.cp_shift_half_height", w.cp_shift_half_height, 0.0, 5.0, true);
+        c.range("wing.cmq_wing", w.cmq_wing, -50.0, 0.0, false);
+        let t = &self.tail;
+        c.range("tail.area_m2", t.area_m2, 0.0, 1e4, true);
+        c.range("tail.aspect_ratio", t.aspect_ratio, 0.0, 20.0, true);
+        c.range("tail.x_m", t.x_m, -50.0, -1e-3, false);
+        c.range("tail.z_m", t.z_m, -20.0, 20.0, false);
+        c.range("tail.incidence_deg", t.incidence_deg, -15.0, 15.0, false);
+        c.range(
+            "tail.section_lift_slope_per_rad",
+            t.section_lift_slope_per_rad,
+            0.0,
+            7.6,
+            true,
+        );
+        c.range("tail.efficiency", t.efficiency, 0.0, 1.2, true);
+        c.range("tail.downwash_factor", t.downwash_factor, 0.0, 2.0, false);
+        c.range("tail.elevator_effectiveness", t.elevator_effectiveness, 0.0, 1.0, false);
+        c.range("tail.stall_alpha_deg", t.stall_alpha_deg, 5.0, 40.0, false);
+        c.range("tail.oswald", t.oswald, 0.0, 1.2, true);
+        let h = &self.hull;
+        c.range("hull.beam_m", h.beam_m, 0.0, 20.0, true);
+        c.range("hull.deadrise_deg", h.deadrise_deg, 0.0, 30.0, false);
+        c.range("hull.step_x_m", h.step_x_m, -50.0, 50.0, false);
+        c.range("hull.step_keel_z_m", h.step_keel_z_m, 0.0, 20.0, true);
+        c.range("hull.forebody_length_m", h.forebody_length_m, 0.0, 100.0, true);
+        c.range("hull.bottom_angle_deg", h.bottom_angle_deg, 0.0, 15.0, false);
+        c.range(
+            "hull.bow_taper_length_m",
+            h.bow_taper_length_m,
+            0.0,
+            h.forebody_length_m.max(0.0),
+            false,
+        );
+        c.range("hull.afterbody_length_m", h.afterbody_length_m, 0.0, 100.0, true);
+        c.range("hull.step_height_m", h.step_height_m, 0.0, 1.0, false);
+        c.range(
+            "hull.afterbody_keel_angle_deg",
+            h.afterbody_keel_angle_deg,
+            0.0,
+            20.0,
+            false,
+        );
+        c.range("hull.depth_m", h.depth_m, 0.0, 20.0, true);
+        c.range("hull.heave_damping_ratio", h.heave_damping_ratio, 0.0, 2.0, false);
+        c.range("hull.roughness_allowance", h.roughness_allowance, 0.0, 0.002, false);
+        if !(8..=2000).contains(&h.sections) {
+            c.errors.push(WiseError::invalid(
+                "hull.sections",
+                h.sections,
+                "an integer in [8, 2000]",
+            ));
+        }
+        let p = &self.propulsion;
+        c.range("propulsion.power_w", p.power_w, 0.0, 1e9, true);
+        c.range("propulsion.efficiency", p.efficiency, 0.0, 1.0, true);
+        c.range("propulsion.speed_constant_ms", p.speed_constant_ms, 0.0, 500.0, true);
+        c.finite("propulsion.thrust_z_m", p.thrust_z_m);
+        c.range("propulsion.thrust_angle_deg", p.thrust_angle_deg, -15.0, 15.0, false);
+        c.range(
+            "propulsion.engine_time_constant_s",
+            p.engine_time_constant_s,
+            0.0,
+            10.0,
+            true,
+        );
+        let a = &self.actuators;
+        c.range("actuators.throttle_rate_per_s", a.throttle_rate_per_s, 0.0, 1e3, true);
+        c.range("actuators.elevator_min_deg", a.elevator_min_deg, -45.0, 0.0, false);
+        c.range("actuators.elevator_max_deg", a.elevator_max_deg, 0.0, 45.0, false);
+        c.range("actuators.elevator_rate_deg_s", a.elevator_rate_deg_s, 0.0, 1e4, true);
+        c.range(
+            "actuators.elevator_time_constant_s",
+            a.elevator_time_constant_s,
+            0.0,
+            2.0,
+            true,
+        );
+        match self.aero.model.as_str() {
+            "analytic" => {}
+            "table" => {
+                if self.aero.table_file.is_none() {
+                    c.errors.push(WiseError::invalid(
+                        "aero.table_file",
+                        "none",
+                        "a CSV path when aero.model = \"table\"",
+                    ));
+                }
+                if let Some(cmq) = self.aero.table_cmq {
+                    c.range("aero.table_cmq", cmq, -100.0, 0.0, false);
+                }
+            }
+            other => c
+                .errors
+                .push(WiseError::invalid("aero.model", other, "\"analytic\" or \"table\"")),
+        }
+        match c.errors.into_iter().next() {
+            Some(e) => Err(e),
+            None => Ok(()),
+        }
+    }
+
+    /// Parse and validate a craft from TOML text; `source_name` names it in errors.
+    pub fn from_toml_str(text: &str, source_name: &str) -> Result<Self> {
+        let cfg: CraftConfig = toml::from_str(text).map_err(|e| WiseError::Parse {
+            source_name: source_name.to_string(),
+            message: e.to_string(),
+        })?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+}

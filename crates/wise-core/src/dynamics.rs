@@ -1,0 +1,224 @@
+//! The equations of motion (paper eqs. 1–4) as a pure function of state, controls and
+//! surroundings, and the breakdown of every force and moment that enters them.
+
+use std::sync::Arc;
+
+use crate::aero::{body_coefficients, AeroInput};
+use crate::craft::Craft;
+use crate::environment::Environment;
+use crate::hydro::{hydro_forces, BodyForce, HydroMethod};
+use crate::state::{Controls, StateVector, ELEVATOR, H, Q, THETA, THROTTLE, U, W, X};
+
+/// A craft in its surroundings with a chosen hydrodynamic method: everything the
+/// right-hand side needs besides state and controls. Cheap to clone (the craft is shared).
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// The craft.
+    pub craft: Arc<Craft>,
+    /// Air, water, gravity.
+    pub env: Environment,
+    /// Water-force method.
+    pub hydro: HydroMethod,
+}
+
+/// Every force and moment on a craft at one instant (body axes, about the CG), with the
+/// quantities they were computed from.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ForceBreakdown {
+    /// Aerodynamic force and moment.
+    pub aero: BodyForce,
+    /// Hydrostatic buoyancy (the share not replaced by planing).
+    pub hydrostatic: BodyForce,
+    /// Savitsky planing pressure forces.
+    pub planing: BodyForce,
+    /// Water skin friction.
+    pub friction: BodyForce,
+    /// Heave and pitch damping of the water.
+    pub damping: BodyForce,
+    /// Thrust and its moment.
+    pub thrust: BodyForce,
+    /// Angle of attack, rad.
+    pub alpha: f64,
+    /// Airspeed, m/s.
+    pub airspeed: f64,
+    /// Lift coefficient.
+    pub cl: f64,
+    /// Drag coefficient.
+    pub cd: f64,
+    /// Pitching-moment coefficient about the CG.
+    pub cm: f64,
+    /// Height of the wing's reference point above the water, m.
+    pub wing_height: f64,
+    /// Speed coefficient C_v.
+    pub cv: f64,
+    /// Planing weight, [0, 1].
+    pub planing_weight: f64,
+    /// Mean wetted length over beam of the forebody.
+    pub lambda: f64,
+    /// Immersed volume, m³.
+    pub displaced_volume: f64,
+}
+
+/// Names of the entries of [`ForceBreakdown::to_array`], in order.
+pub const FORCE_NAMES: [&str; 28] = [
+    "aero_fx",
+    "aero_fz",
+    "aero_m",
+    "hydrostatic_fx",
+    "hydrostatic_fz",
+    "hydrostatic_m",
+    "planing_fx",
+    "planing_fz",
+    "planing_m",
+    "friction_fx",
+    "friction_fz",
+    "friction_m",
+    "damping_fx",
+    "damping_fz",
+    "damping_m",
+    "thrust_fx",
+    "thrust_fz",
+    "thrust_m",
+    "hydro_fx",
+    "hydro_fz",
+    "hydro_m",
+    "alpha",
+    "airspeed",
+    "cl",
+    "cd",
+    "wing_height",
+    "cv",
+    "planing_weight",
+];
+
+impl ForceBreakdown {
+    /// All water forces together.
+    pub fn hydro(&self) -> BodyForce {
+        self.hydrostatic
+            .plus(self.planing)
+            .plus(self.friction)
+            .plus(self.damping)
+    }
+
+    /// Everything but gravity.
+    pub fn total(&self) -> BodyForce {
+        self.aero.plus(self.hydro()).plus(self.thrust)
+    }
+
+    /// The breakdown as a flat array in the order of [`FORCE_NAMES`].
+    pub fn to_array(&self) -> [f64; FORCE_NAMES.len()] {
+        let h = self.hydro();
+        let f = |b: BodyForce| [b.fx, b.fz, b.m];
+        let mut out = [0.0; FORCE_NAMES.len()];
+        let parts = [
+            self.aero,
+            self.hydrostatic,
+            self.planing,
+            self.friction,
+            self.damping,
+            self.thrust,
+            h,
+        ];
+        for (i, p) in parts.iter().enumerate() {
+            out[3 * i..3 * i + 3].copy_from_slice(&f(*p));
+        }
+        out[21..].copy_from_slice(&[
+            self.alpha,
+            self.airspeed,
+            self.cl,
+            self.cd,
+            self.wing_height,
+            self.cv,
+            self.planing_weight,
+        ]);
+        out
+    }
+}
+
+impl Model {
+    /// A model of `craft` in `env` with water forces by `hydro`.
+    pub fn new(craft: Arc<Craft>, env: Environment, hydro: HydroMethod) -> Self {
+        Model { craft, env, hydro }
+    }
+
+    /// Every force and moment at state `s` (controls only matter through the actuator
+    /// states inside `s`).
+    pub fn forces(&self, s: &StateVector) -> ForceBreakdown {
+        let craft = &*self.craft;
+        let env = &self.env;
+        let theta = s[THETA];
+        let (st, ct) = theta.sin_cos();
+        // Air-relative body velocity: the head wind W adds (W cosθ, W sinθ).
+        let ua = s[U] + env.head_wind * ct;
+        let wa = s[W] + env.head_wind * st;
+        let airspeed = (ua * ua + wa * wa).sqrt();
+        let alpha = wa.atan2(ua);
+        let wing_height = craft.wing_height(s[H], theta);
+        let mut out = ForceBreakdown {
+            alpha,
+            airspeed,
+            wing_height,
+            ..ForceBreakdown::default()
+        };
+        if env.air_density > 0.0 && airspeed > 0.0 {
+            let c = craft.aero.coefficients(&AeroInput {
+                alpha,
+                airspeed,
+                q: s[Q],
+                height: wing_height,
+                elevator: s[ELEVATOR],
+            });
+            let qs = 0.5 * env.air_density * airspeed * airspeed * craft.wing_area;
+            let (ca, cn) = body_coefficients(c.cl, c.cd, alpha);
+            out.aero = BodyForce {
+                fx: qs * ca,
+                fz: qs * cn,
+                m: qs * craft.chord * c.cm,
+            };
+            out.cl = c.cl;
+            out.cd = c.cd;
+            out.cm = c.cm;
+        }
+        let hf = hydro_forces(craft, env, self.hydro, s);
+        out.hydrostatic = hf.buoyancy;
+        out.planing = hf.planing;
+        out.friction = hf.friction;
+        out.damping = hf.damping;
+        out.cv = hf.cv;
+        out.planing_weight = hf.planing_weight;
+        out.lambda = hf.lambda;
+        out.displaced_volume = hf.displaced_volume;
+        let thrust = craft
+            .propulsion
+            .thrust(s[THROTTLE], ua * if env.air_density > 0.0 { 1.0 } else { 0.0 });
+        let (fx, fz, m) = craft.propulsion.force(thrust);
+        out.thrust = BodyForce { fx, fz, m };
+        out
+    }
+
+    /// d(state)/dt at state `s` under controls `c` (paper eqs. 1–4 and the kinematics).
+    #[inline]
+    pub fn derivatives(&self, s: &StateVector, c: &Controls) -> StateVector {
+        let f = self.forces(s).total();
+        self.derivatives_from(s, c, &f)
+    }
+
+    /// The state derivative given the total non-gravity force `f` at `s`.
+    #[inline]
+    pub fn derivatives_from(&self, s: &StateVector, c: &Controls, f: &BodyForce) -> StateVector {
+        let craft = &*self.craft;
+        let g = self.env.gravity;
+        let (st, ct) = s[THETA].sin_cos();
+        let (u, w, q) = (s[U], s[W], s[Q]);
+        let mut d = StateVector::zeros();
+        d[X] = u * ct + w * st;
+        d[H] = u * st - w * ct;
+        d[U] = f.fx / craft.mass - q * w - g * st;
+        d[W] = f.fz / craft.mass + q * u + g * ct;
+        d[THETA] = q;
+        d[Q] = f.m / craft.iyy;
+        d[THROTTLE] = craft.actuators.throttle_rate_of(s[THROTTLE], c.throttle);
+        d[ELEVATOR] = craft.actuators.elevator_rate_of(s[ELEVATOR], c.elevator);
+        d
+    }
+}

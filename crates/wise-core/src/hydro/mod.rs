@@ -1,0 +1,304 @@
+//! Water forces on the hull: hydrostatics (transitional mode, paper eqs. 9–12), planing
+//! (eqs. 13–28), skin friction and heave/pitch damping, combined by the chosen method.
+//!
+//! Buoyancy is never counted twice: in the planing method the forebody's hydrostatic
+//! buoyancy is blended out exactly as Savitsky's lift (whose second term is the buoyant
+//! part) is blended in, by one weight that rises smoothly with C_v and the trim.
+
+pub mod friction;
+pub mod hull;
+pub mod hydrostatics;
+pub mod planing;
+
+use std::str::FromStr;
+
+use crate::craft::Craft;
+use crate::environment::Environment;
+use crate::error::WiseError;
+use crate::smooth::smoothstep;
+use crate::state::{earth_velocity, StateVector, H, Q, THETA, U};
+use friction::schoenherr_cf;
+use hydrostatics::Immersion;
+use planing::{savitsky_with_buoyancy, shuford_buoyant_lift, wetted_lengths, PlaningInput, SHUFORD_TRIM_DEG};
+
+/// How the water forces are modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HydroMethod {
+    /// The paper's method 1 ("full hydrostatic"): buoyancy at all speeds, plus heave and
+    /// pitch damping; no water resistance, as in the paper (its Fig. 25 axial force is the
+    /// tilted buoyancy alone). The reference for reproducing the paper's take-off.
+    Hydrostatic,
+    /// The paper's method 2, working: hydrostatics with Schoenherr skin friction on the
+    /// wetted hull, blended into Savitsky planing (its own friction, Shuford's low-trim
+    /// buoyancy) around C_v = 3. The realistic model.
+    #[default]
+    Planing,
+}
+
+impl HydroMethod {
+    /// The method's name as used in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            HydroMethod::Hydrostatic => "hydrostatic",
+            HydroMethod::Planing => "planing",
+        }
+    }
+}
+
+impl FromStr for HydroMethod {
+    type Err = WiseError;
+    fn from_str(s: &str) -> Result<Self, WiseError> {
+        match s {
+            "hydrostatic" => Ok(HydroMethod::Hydrostatic),
+            "planing" => Ok(HydroMethod::Planing),
+            other => Err(WiseError::argument(
+                "hydro",
+                format!("unknown hydro method `{other}` (expected \"hydrostatic\" or \"planing\")"),
+            )),
+        }
+    }
+}
+
+/// The planing weight rises from 0 to 1 between these speed coefficients (the paper's
+/// critical C_v = 3 in the middle).
+pub const PLANING_CV_BLEND: (f64, f64) = (2.5, 3.5);
+/// ... and between these trims, deg: below 1° the bow is handled by hydrostatics.
+pub const PLANING_TRIM_BLEND_DEG: (f64, f64) = (1.0, 2.5);
+
+/// A force and moment in body axes: F_x forward, F_z down, N; M nose up, N·m.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct BodyForce {
+    /// Axial force, N.
+    pub fx: f64,
+    /// Normal force (down), N.
+    pub fz: f64,
+    /// Pitching moment about the CG, N·m.
+    pub m: f64,
+}
+
+impl BodyForce {
+    /// Sum.
+    #[inline]
+    pub fn plus(self, o: BodyForce) -> BodyForce {
+        BodyForce {
+            fx: self.fx + o.fx,
+            fz: self.fz + o.fz,
+            m: self.m + o.m,
+        }
+    }
+
+    /// Scaled by `k`.
+    #[inline]
+    pub fn scaled(self, k: f64) -> BodyForce {
+        BodyForce {
+            fx: self.fx * k,
+            fz: self.fz * k,
+            m: self.m * k,
+        }
+    }
+
+    /// An Earth-frame force (horizontal `fh` forward, vertical `fv` up) acting at body
+    /// point (x, z), for pitch `theta`.
+    #[inline]
+    pub fn from_earth(fh: f64, fv: f64, x: f64, z: f64, theta: f64) -> BodyForce {
+        let (s, c) = theta.sin_cos();
+        let fx = fh * c + fv * s;
+        let fz = fh * s - fv * c;
+        BodyForce {
+            fx,
+            fz,
+            m: z * fx - x * fz,
+        }
+    }
+
+    /// Earth-frame components (horizontal forward, vertical up) at pitch `theta`.
+    #[inline]
+    pub fn to_earth(self, theta: f64) -> (f64, f64) {
+        let (s, c) = theta.sin_cos();
+        (self.fx * c + self.fz * s, self.fx * s - self.fz * c)
+    }
+}
+
+/// The water forces on a craft at one instant, by component, with the planing state.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct HydroForces {
+    /// Hydrostatic buoyancy actually applied.
+    pub buoyancy: BodyForce,
+    /// Savitsky pressure lift and drag (with its buoyant share).
+    pub planing: BodyForce,
+    /// Skin friction (transitional and planing).
+    pub friction: BodyForce,
+    /// Heave and pitch damping.
+    pub damping: BodyForce,
+    /// Speed coefficient C_v = V/√(g b).
+    pub cv: f64,
+    /// Trim of the forebody bottom τ = θ + θ_b0, deg.
+    pub trim_deg: f64,
+    /// Mean wetted length over beam of the forebody as a planing surface.
+    pub lambda: f64,
+    /// Weight of the planing model in the forebody, [0, 1].
+    pub planing_weight: f64,
+    /// Total immersed volume of the hull, m³.
+    pub displaced_volume: f64,
+}
+
+impl HydroForces {
+    /// Everything together.
+    #[inline]
+    pub fn total(&self) -> BodyForce {
+        self.buoyancy.plus(self.planing).plus(self.friction).plus(self.damping)
+    }
+}
+
+/// Buoyancy of an immersion: ρ g D upwards through the centroid (eqs. 10–12).
+#[inline]
+fn buoyancy(im: &Immersion, rho_g: f64, theta: f64) -> BodyForce {
+    if im.volume <= 0.0 {
+        return BodyForce::default();
+    }
+    let (cx, cz) = im.centroid();
+    BodyForce::from_earth(0.0, rho_g * im.volume, cx, cz, theta)
+}
+
+/// Skin friction of an immersion moving at body speed `u`: ½ρ u|u| S (C_f + ΔC_f) aft,
+/// applied at the centroid's depth, with Re on the wetted length.
+#[inline]
+fn skin_friction(im: &Immersion, u: f64, env: &Environment, roughness: f64) -> BodyForce {
+    if im.wetted_area <= 0.0 || u == 0.0 {
+        return BodyForce::default();
+    }
+    let re = u.abs() * im.wetted_length / env.water_viscosity;
+    let cf = schoenherr_cf(re) + roughness;
+    let fx = -0.5 * env.water_density * u * u.abs() * im.wetted_area * cf;
+    let (_, cz) = im.centroid();
+    BodyForce {
+        fx,
+        fz: 0.0,
+        m: cz * fx,
+    }
+}
+
+/// Damping per unit waterplane area and vertical speed, kg/(m²·s), such that heave at
+/// static float has the craft's damping ratio ζ: c = 2ζ √(ρ g m / A_wp).
+#[inline]
+pub fn damping_coefficient(craft: &Craft, env: &Environment) -> f64 {
+    let a = craft.static_float.waterplane.max(1e-6);
+    2.0 * craft.config.hull.heave_damping_ratio * (env.water_density * env.gravity * craft.mass / a).sqrt()
+}
+
+/// The water forces on `craft` in state `s`.
+pub fn hydro_forces(craft: &Craft, env: &Environment, method: HydroMethod, s: &StateVector) -> HydroForces {
+    let theta = s[THETA];
+    let hull = &craft.hull;
+    let (vx, vh) = earth_velocity(s);
+    let cv = vx.max(0.0) / (env.gravity * hull.beam).sqrt();
+    let trim_deg = (theta + hull.bottom_angle).to_degrees();
+    let mut out = HydroForces {
+        cv,
+        trim_deg,
+        ..HydroForces::default()
+    };
+    if env.water_density <= 0.0 || hull.lowest_point_height(s[H], theta) >= 0.0 {
+        return out;
+    }
+    let rho_g = env.water_density * env.gravity;
+    let roughness = craft.config.hull.roughness_allowance;
+    let (fore, aft) = craft.tables.lookup(s[H], theta);
+    out.displaced_volume = fore.volume + aft.volume;
+
+    // Damping: −c ∫ B(x) (ḣ + q x cosθ) dx, vertically, over the whole waterplane.
+    let c = damping_coefficient(craft, env);
+    let wp = fore.plus(&aft);
+    let ct = theta.cos();
+    let f_up = -c * (wp.waterplane * vh + wp.waterplane_x * s[Q] * ct);
+    let m_damp = -c * (wp.waterplane_x * vh * ct + wp.waterplane_xx * s[Q] * ct * ct);
+    let (st, _) = theta.sin_cos();
+    out.damping = BodyForce {
+        fx: f_up * st,
+        fz: -f_up * ct,
+        m: m_damp,
+    };
+
+    // Afterbody: always hydrostatic.
+    let aft_b = buoyancy(&aft, rho_g, theta);
+    let fore_b = buoyancy(&fore, rho_g, theta);
+
+    let w = match method {
+        HydroMethod::Hydrostatic => 0.0,
+        HydroMethod::Planing => {
+            smoothstep(cv, PLANING_CV_BLEND.0, PLANING_CV_BLEND.1)
+                * smoothstep(trim_deg, PLANING_TRIM_BLEND_DEG.0, PLANING_TRIM_BLEND_DEG.1)
+        }
+    };
+    out.planing_weight = w;
+    out.buoyancy = aft_b.plus(fore_b.scaled(1.0 - w));
+    if method == HydroMethod::Planing {
+        let aft_f = skin_friction(&aft, s[U], env, roughness);
+        let fore_f = skin_friction(&fore, s[U], env, roughness);
+        out.friction = aft_f.plus(fore_f.scaled(1.0 - w));
+    }
+    if w > 0.0 {
+        let (p, f, lambda) = planing_forebody(craft, env, s, vx);
+        out.planing = p.scaled(w);
+        out.friction = out.friction.plus(f.scaled(w));
+        out.lambda = lambda;
+    }
+    out
+}
+
+/// Savitsky's forces on the forebody as a planing surface whose transom is the step:
+/// (pressure lift and drag, friction, λ), body axes about the CG.
+fn planing_forebody(craft: &Craft, env: &Environment, s: &StateVector, speed: f64) -> (BodyForce, BodyForce, f64) {
+    let hull = &craft.hull;
+    let theta = s[THETA];
+    let (st, ct) = theta.sin_cos();
+    let draft = -(s[H] + hull.step_x * st - hull.step_z * ct);
+    let tau = (theta + hull.bottom_angle).max(planing::validity::TRIM_MIN_DEG.to_radians());
+    let (lk, lc) = wetted_lengths(draft, tau, hull.beam, hull.deadrise);
+    let lk = lk.min(craft.config.hull.forebody_length_m);
+    let lc = lc.min(lk);
+    let lambda = (lk + lc) / (2.0 * hull.beam);
+    if lambda <= 0.0 {
+        return (BodyForce::default(), BodyForce::default(), 0.0);
+    }
+    // Upward velocity of the middle of the wetted keel, for the dynamic trim.
+    let x_mid = hull.step_x + 0.5 * lk * hull.bottom_angle.cos();
+    let (_, vh) = earth_velocity(s);
+    let v_up = vh + s[Q] * x_mid * ct;
+    let heave_angle_deg = (-v_up).atan2(speed.max(1.0)).to_degrees();
+    let inp = PlaningInput {
+        speed,
+        trim_deg: tau.to_degrees(),
+        lambda,
+        beam: hull.beam,
+        deadrise_deg: hull.deadrise.to_degrees(),
+        rho: env.water_density,
+        g: env.gravity,
+        nu: env.water_viscosity,
+        roughness: craft.config.hull.roughness_allowance,
+        heave_angle_deg,
+    };
+    let mut f = savitsky_with_buoyancy(&inp, None);
+    let shuford_share = 1.0 - smoothstep(inp.trim_deg, SHUFORD_TRIM_DEG - 1.0, SHUFORD_TRIM_DEG + 1.0);
+    if shuford_share > 0.0 {
+        let lam_c = lambda.min(planing::validity::LAMBDA_MAX) / lambda;
+        let sh = shuford_buoyant_lift(
+            lk * lam_c,
+            lc * lam_c,
+            tau,
+            hull.beam,
+            hull.deadrise,
+            env.water_density,
+            env.gravity,
+        );
+        let mixed = (1.0 - shuford_share) * f.lift_buoyant + shuford_share * sh;
+        f = savitsky_with_buoyancy(&inp, Some(mixed));
+    }
+    let (cb, sb) = (hull.bottom_angle.cos(), hull.bottom_angle.sin());
+    let x_cp = hull.step_x + f.cp_from_step * cb;
+    let z_cp = hull.step_z - f.cp_from_step * sb;
+    let pressure = BodyForce::from_earth(-f.pressure_drag, f.lift, x_cp, z_cp, theta);
+    let friction = BodyForce::from_earth(-f.friction_drag, 0.0, x_cp, z_cp, theta);
+    (pressure, friction, lambda)
+}

@@ -1,0 +1,102 @@
+//! The paper's take-off, reproduced with method 1 and run without failure with method 2.
+
+mod common;
+
+use wise_core::scenario::{run_takeoff, TakeoffSpec, DEFAULT_SUBSTEPS};
+use wise_core::HydroMethod;
+
+/// Paper, section III: lift-off (h ≥ 1 m) at t = 22 s after 400 m.
+const PAPER_LIFTOFF_TIME_S: f64 = 22.0;
+const PAPER_LIFTOFF_DISTANCE_M: f64 = 400.0;
+const TOLERANCE: f64 = 0.15;
+
+#[test]
+fn method_1_reproduces_the_paper_liftoff() {
+    let r = run_takeoff(
+        &common::model(HydroMethod::Hydrostatic),
+        &TakeoffSpec::paper(DEFAULT_SUBSTEPS),
+    );
+    let s = &r.summary;
+    let t = s.liftoff_time_s.expect("method 1 lifts off");
+    let x = s.liftoff_distance_m.expect("method 1 lifts off");
+    assert!(
+        (t / PAPER_LIFTOFF_TIME_S - 1.0).abs() <= TOLERANCE,
+        "lift-off at {t:.2} s"
+    );
+    assert!(
+        (x / PAPER_LIFTOFF_DISTANCE_M - 1.0).abs() <= TOLERANCE,
+        "lift-off after {x:.1} m"
+    );
+    assert!(s.all_finite);
+}
+
+#[test]
+fn method_2_takes_off_without_the_papers_failure() {
+    let r = run_takeoff(
+        &common::model(HydroMethod::Planing),
+        &TakeoffSpec::paper(DEFAULT_SUBSTEPS),
+    );
+    let s = &r.summary;
+    assert!(s.liftoff_time_s.is_some(), "method 2 reaches lift-off: {s:?}");
+    assert!(s.all_finite, "every state finite");
+    assert!(
+        s.max_pitch_deg < 15.0 && s.min_pitch_deg > -15.0,
+        "pitch {}..{}",
+        s.min_pitch_deg,
+        s.max_pitch_deg
+    );
+    // The paper's run died on a −270 kN·m planing moment at C_v = 3.
+    assert!(
+        s.max_abs_hydro_moment_nm < 100e3,
+        "|M| reached {:.0} N·m",
+        s.max_abs_hydro_moment_nm
+    );
+    let craft = common::wise18();
+    let weight_times_beam = craft.mass * 9.81 * craft.hull.beam;
+    assert!(
+        s.max_hydro_moment_step_nm <= 0.1 * weight_times_beam,
+        "moment jumped by {:.0} N·m in one step (limit {:.0})",
+        s.max_hydro_moment_step_nm,
+        0.1 * weight_times_beam
+    );
+}
+
+#[test]
+fn method_2_shows_a_resistance_hump() {
+    // Resistance over weight against C_v rises through the transitional range, peaks, and
+    // falls again once planing and aerodynamic unloading take over.
+    let model = common::model(HydroMethod::Planing);
+    let r = run_takeoff(&model, &TakeoffSpec::paper(DEFAULT_SUBSTEPS));
+    let weight = model.craft.mass * model.env.gravity;
+    let t_lo = r.summary.liftoff_time_s.expect("lifts off");
+    // Bin R/W by C_v in steps of 0.5 up to lift-off.
+    let mut bins = vec![(0.0_f64, 0usize); 16];
+    for s in r.samples.iter().filter(|s| s.t <= t_lo) {
+        let theta = s.state[wise_core::state::THETA];
+        let rw = -s.forces.hydro().to_earth(theta).0 / weight;
+        let k = (s.forces.cv / 0.5) as usize;
+        if k < bins.len() {
+            bins[k].0 += rw;
+            bins[k].1 += 1;
+        }
+    }
+    let curve: Vec<(f64, f64)> = bins
+        .iter()
+        .enumerate()
+        .filter(|(_, b)| b.1 > 0)
+        .map(|(k, b)| (0.5 * k as f64 + 0.25, b.0 / b.1 as f64))
+        .collect();
+    let (i_max, &(cv_peak, peak)) = curve
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1 .1.total_cmp(&b.1 .1))
+        .expect("samples");
+    let first = curve.first().unwrap().1;
+    let last = curve.last().unwrap().1;
+    assert!(
+        i_max > 0 && i_max < curve.len() - 1,
+        "peak at an end of the curve: {curve:?}"
+    );
+    assert!(peak > 2.0 * first && peak > 1.2 * last, "no hump: {curve:?}");
+    assert!(cv_peak > 1.0 && cv_peak < 6.0, "hump at C_v = {cv_peak}");
+}
