@@ -73,8 +73,10 @@ pub struct TakeoffSpec {
     pub liftoff_height_m: f64,
 }
 
-/// Default RK4 substeps per 20 Hz control step (dt = 0.01 s), chosen by the step study.
-pub const DEFAULT_SUBSTEPS: usize = 5;
+/// Default RK4 substeps per 20 Hz control step: dt = 0.025 s, the largest step whose error
+/// in height over the whole take-off stays below 0.1 mm against the adaptive reference
+/// (`cargo run --release -p wise-core --example step_study`, table in the README).
+pub const DEFAULT_SUBSTEPS: usize = 2;
 
 impl TakeoffSpec {
     /// The paper's run: 30 s at full throttle, 20 Hz control, `substeps` RK4 steps each.
