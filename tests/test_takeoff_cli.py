@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import itertools
 import json
 import math
 import os
@@ -55,7 +56,7 @@ def test_csv_history_has_state_and_forces(tmp_path: Path) -> None:
     assert {"t", "x", "h", "theta", "hydro_m", "thrust_fx", "aero_fz"} <= rows[0].keys()
     times = [float(r["t"]) for r in rows]
     assert times[0] == 0.0 and times[-1] == pytest.approx(30.0)
-    assert all(b > a for a, b in zip(times, times[1:]))
+    assert all(b > a for a, b in itertools.pairwise(times))
 
 
 @pytest.mark.parametrize(
