@@ -50,6 +50,8 @@ pub struct Craft {
     pub aero: AeroModel,
     /// The hull.
     pub hull: HullGeometry,
+    /// The hull's keel corners (body (x, z), m), where the lowest point always is.
+    pub keel_corners: [(f64, f64); 4],
     /// Hydrostatics of the hull over (h, θ).
     pub tables: HydrostaticTables,
     /// Engine and propellers.
@@ -121,6 +123,7 @@ impl Craft {
             span: w.span_m,
             ge_ref: (w.ge_ref_x_m, w.ge_ref_z_m),
             aero,
+            keel_corners: hull.keel_corners(),
             hull,
             tables,
             propulsion: Propulsion::from_config(&config.propulsion),

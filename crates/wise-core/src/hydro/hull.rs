@@ -169,10 +169,17 @@ impl HullGeometry {
     /// Height above the calm water of the lowest hull point, m (negative: immersed).
     #[inline]
     pub fn lowest_point_height(&self, h: f64, theta: f64) -> f64 {
-        let (s, c) = theta.sin_cos();
-        self.keel_corners()
-            .iter()
-            .map(|&(x, z)| h + x * s - z * c)
-            .fold(f64::INFINITY, f64::min)
+        lowest_point_height(&self.keel_corners(), h, theta)
     }
+}
+
+/// Height above the calm water of the lowest of the keel `corners` (body (x, z), m) for CG
+/// height `h` (m) and pitch `theta` (rad); the keel is straight between them.
+#[inline]
+pub fn lowest_point_height(corners: &[(f64, f64); 4], h: f64, theta: f64) -> f64 {
+    let (s, c) = theta.sin_cos();
+    corners
+        .iter()
+        .map(|&(x, z)| h + x * s - z * c)
+        .fold(f64::INFINITY, f64::min)
 }

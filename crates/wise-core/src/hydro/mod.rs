@@ -199,7 +199,7 @@ pub fn hydro_forces(craft: &Craft, env: &Environment, method: HydroMethod, s: &S
         trim_deg,
         ..HydroForces::default()
     };
-    if env.water_density <= 0.0 || hull.lowest_point_height(s[H], theta) >= 0.0 {
+    if env.water_density <= 0.0 || hull::lowest_point_height(&craft.keel_corners, s[H], theta) >= 0.0 {
         return out;
     }
     let rho_g = env.water_density * env.gravity;
