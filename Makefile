@@ -14,22 +14,24 @@ $(VENV)/.stamp: requirements-dev.txt
 
 venv: $(VENV)/.stamp
 
-build:
+build: venv
 	$(CARGO) build --release -p wise-core --examples
+	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release --quiet
 
 ## demo: the paper's scripted take-off with both hydro methods, side by side
-demo: venv build
+demo: build
 	$(PY) scripts/compare_takeoff.py --binary $(TAKEOFF)
+	$(PY) -m wise_gym takeoff --hydro planing
 
 lint: venv
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
-	$(PY) -m ruff check scripts tests
+	$(PY) -m ruff check scripts tests python benchmarks
 
 rust-test:
-	$(CARGO) test --workspace
+	$(CARGO) test --workspace --exclude wise-py
 
-py-test: venv build
+py-test: build
 	WISE_TAKEOFF_BIN=$(TAKEOFF) $(PY) -m pytest
 
 ## test: lint, every Rust test, every Python test

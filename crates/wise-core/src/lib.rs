@@ -15,11 +15,13 @@
 //! - [`propulsion`], [`actuators`]: thrust and the actuator lags;
 //! - [`dynamics`]: forces and the state derivative;
 //! - [`integrator`]: RK4 and the adaptive reference;
-//! - [`trim`], [`report`]: steady flight and the stability report;
+//! - [`trim`], [`linearize`], [`report`]: steady flight, Jacobians, the stability report;
+//! - [`batch`]: many craft stepped in parallel, with per-craft random streams;
 //! - [`scenario`]: the paper's scripted take-off.
 
 pub mod actuators;
 pub mod aero;
+pub mod batch;
 pub mod craft;
 pub mod dynamics;
 pub mod environment;
@@ -27,6 +29,7 @@ pub mod error;
 pub mod hydro;
 pub mod integrator;
 pub mod interp;
+pub mod linearize;
 pub mod propulsion;
 pub mod report;
 pub mod scenario;

@@ -293,3 +293,8 @@ fn summarise(model: &Model, spec: &TakeoffSpec, samples: &[TakeoffSample], dt: f
         schedule: spec.schedule,
     }
 }
+
+/// The summary as one line of JSON (what the `takeoff` example prints).
+pub fn summary_json(summary: &TakeoffSummary) -> String {
+    serde_json::to_string(summary).expect("a summary of finite numbers serialises")
+}

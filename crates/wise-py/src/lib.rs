@@ -1,0 +1,20 @@
+//! The compiled module `wise_gym._core`: thin PyO3 bindings to `wise-core`.
+
+mod arrays;
+mod error;
+mod physics;
+mod simulator;
+mod takeoff;
+
+use pyo3::prelude::*;
+
+/// The compiled core of `wise_gym`; use the `wise_gym` package, which re-exports it.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<simulator::Simulator>()?;
+    physics::register(m)?;
+    takeoff::register(m)?;
+    m.add_function(wrap_pyfunction!(error::debug_panic, m)?)?;
+    Ok(())
+}

@@ -1,0 +1,166 @@
+//! `wise_gym.physics`: the building blocks as plain functions.
+
+use numpy::{PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use wise_core::aero::ground_effect::{induced_drag_factor, ram_lift_factor};
+use wise_core::hydro::friction::schoenherr_cf_exact;
+use wise_core::hydro::hull::HullPart;
+use wise_core::hydro::hydrostatics::integrate_part;
+use wise_core::hydro::planing::{savitsky as core_savitsky, PlaningInput};
+use wise_core::Craft;
+
+use crate::error::{argument, IntoPy};
+
+fn finite(name: &str, v: f64) -> PyResult<f64> {
+    if v.is_finite() {
+        Ok(v)
+    } else {
+        Err(argument(name, format!("must be finite, got {v}")))
+    }
+}
+
+/// Savitsky's planing forces for a prismatic vee surface; see the `wise_gym.physics` docs.
+#[pyfunction]
+#[pyo3(signature = (speed, trim_deg, lam, beam, deadrise_deg, rho_w = 1025.0, g = 9.81, nu = 1.19e-6))]
+fn savitsky<'py>(
+    py: Python<'py>,
+    speed: f64,
+    trim_deg: f64,
+    lam: f64,
+    beam: f64,
+    deadrise_deg: f64,
+    rho_w: f64,
+    g: f64,
+    nu: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    for (n, v) in [
+        ("speed", speed),
+        ("trim_deg", trim_deg),
+        ("lam", lam),
+        ("deadrise_deg", deadrise_deg),
+    ] {
+        finite(n, v)?;
+    }
+    for (n, v) in [("beam", beam), ("rho_w", rho_w), ("g", g), ("nu", nu)] {
+        if finite(n, v)? <= 0.0 {
+            return Err(argument(n, format!("must be positive, got {v}")));
+        }
+    }
+    let f = core_savitsky(&PlaningInput {
+        speed,
+        trim_deg,
+        lambda: lam,
+        beam,
+        deadrise_deg,
+        rho: rho_w,
+        g,
+        nu,
+        roughness: 0.0,
+        heave_angle_deg: 0.0,
+    });
+    let d = PyDict::new(py);
+    for (k, v) in [
+        ("lift", f.lift),
+        ("lift_dynamic", f.lift_dynamic),
+        ("lift_buoyant", f.lift_buoyant),
+        ("pressure_drag", f.pressure_drag),
+        ("friction_drag", f.friction_drag),
+        ("drag", f.drag),
+        ("cp_from_step", f.cp_from_step),
+        ("c_l0", f.c_l0),
+        ("c_lbeta", f.c_lbeta),
+        ("cv", f.cv),
+        ("bottom_speed", f.bottom_speed),
+        ("cf", f.cf),
+    ] {
+        d.set_item(k, v)?;
+    }
+    Ok(d)
+}
+
+/// Schoenherr's friction coefficient for a Reynolds number or an array of them.
+#[pyfunction]
+fn schoenherr_cf<'py>(py: Python<'py>, re: &Bound<'py, PyAny>) -> PyResult<Py<PyAny>> {
+    if let Ok(x) = re.extract::<f64>() {
+        return Ok(schoenherr_cf_exact(finite("re", x)?)
+            .into_pyobject(py)?
+            .into_any()
+            .unbind());
+    }
+    let arr = re
+        .extract::<numpy::PyReadonlyArrayDyn<'py, f64>>()
+        .map_err(|_| argument("re", "expected a float or a float64 array"))?;
+    let shape = arr.shape().to_vec();
+    let vals: Vec<f64> = arr.as_array().iter().map(|&v| schoenherr_cf_exact(v)).collect();
+    if arr.as_array().iter().any(|v| !v.is_finite()) {
+        return Err(argument("re", "must be finite"));
+    }
+    Ok(numpy::PyArray1::from_vec(py, vals).reshape(shape)?.into_any().unbind())
+}
+
+/// Ground-effect factors: induced-drag factor φ(h/b) and ram lift factor K(h/c).
+#[pyfunction]
+#[pyo3(signature = (h_over_b, h_over_c, ram_lift_max_factor = 1.8))]
+fn ground_effect<'py>(
+    py: Python<'py>,
+    h_over_b: f64,
+    h_over_c: f64,
+    ram_lift_max_factor: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item(
+        "induced_drag_factor",
+        induced_drag_factor(finite("h_over_b", h_over_b)?),
+    )?;
+    d.set_item(
+        "ram_lift_factor",
+        ram_lift_factor(
+            finite("h_over_c", h_over_c)?,
+            finite("ram_lift_max_factor", ram_lift_max_factor)?,
+        ),
+    )?;
+    Ok(d)
+}
+
+/// Hydrostatics of a craft's hull at CG height `height` (m) and pitch `pitch` (rad), by
+/// direct section integration: buoyant force (N, sea water), its centre (x, z, m, body
+/// axes), immersed volume (m³), waterplane area (m²), wetted area (m²).
+#[pyfunction]
+#[pyo3(signature = (craft, height, pitch, rho_w = 1025.0, g = 9.81))]
+fn buoyancy<'py>(
+    py: Python<'py>,
+    craft: &str,
+    height: f64,
+    pitch: f64,
+    rho_w: f64,
+    g: f64,
+) -> PyResult<Bound<'py, PyDict>> {
+    let (h, th) = (finite("height", height)?, finite("pitch", pitch)?);
+    let c = Craft::load(craft).py()?;
+    let n = c.config.hull.sections;
+    let im = integrate_part(&c.hull, HullPart::Forebody, h, th, n).plus(&integrate_part(
+        &c.hull,
+        HullPart::Afterbody,
+        h,
+        th,
+        n,
+    ));
+    let (x, z) = im.centroid();
+    let d = PyDict::new(py);
+    d.set_item("force", rho_w * g * im.volume)?;
+    d.set_item("x", x)?;
+    d.set_item("z", z)?;
+    d.set_item("volume", im.volume)?;
+    d.set_item("waterplane", im.waterplane)?;
+    d.set_item("wetted_area", im.wetted_area)?;
+    Ok(d)
+}
+
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(savitsky, m)?)?;
+    m.add_function(wrap_pyfunction!(schoenherr_cf, m)?)?;
+    m.add_function(wrap_pyfunction!(ground_effect, m)?)?;
+    m.add_function(wrap_pyfunction!(buoyancy, m)?)?;
+    Ok(())
+}

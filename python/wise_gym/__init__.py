@@ -1,0 +1,34 @@
+"""wise_gym: many WiSE (wing-in-surface-effect) craft simulated in parallel by a Rust core.
+
+``Simulator`` steps N craft of one type together from numpy arrays; ``wise_gym.physics`` exposes the
+building blocks of the model; ``takeoff`` runs the paper's scripted take-off.
+"""
+
+from __future__ import annotations
+
+from . import errors, physics
+from ._core import Simulator, __version__, takeoff
+from .errors import (
+    ConvergenceError,
+    CraftConfigError,
+    CraftFileError,
+    InvalidArgumentError,
+    NoTrimError,
+    UnknownCraftError,
+    WiseError,
+)
+
+__all__ = [
+    "ConvergenceError",
+    "CraftConfigError",
+    "CraftFileError",
+    "InvalidArgumentError",
+    "NoTrimError",
+    "Simulator",
+    "UnknownCraftError",
+    "WiseError",
+    "__version__",
+    "errors",
+    "physics",
+    "takeoff",
+]
