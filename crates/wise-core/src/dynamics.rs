@@ -6,7 +6,7 @@ use std::sync::Arc;
 use crate::aero::{body_coefficients, AeroInput};
 use crate::craft::Craft;
 use crate::environment::Environment;
-use crate::hydro::{hydro_forces, BodyForce, HydroMethod};
+use crate::hydro::{hydro_forces_sc, BodyForce, HydroMethod};
 use crate::state::{Controls, StateVector, ELEVATOR, H, Q, THETA, THROTTLE, U, W, X};
 
 /// A craft in its surroundings with a chosen hydrodynamic method: everything the
@@ -144,16 +144,21 @@ impl Model {
     /// Every force and moment at state `s` (controls only matter through the actuator
     /// states inside `s`).
     pub fn forces(&self, s: &StateVector) -> ForceBreakdown {
+        let (st, ct) = s[THETA].sin_cos();
+        self.forces_sc(s, st, ct)
+    }
+
+    /// As [`Model::forces`], with sinθ and cosθ of the state given.
+    #[inline]
+    fn forces_sc(&self, s: &StateVector, st: f64, ct: f64) -> ForceBreakdown {
         let craft = &*self.craft;
         let env = &self.env;
-        let theta = s[THETA];
-        let (st, ct) = theta.sin_cos();
         // Air-relative body velocity: the head wind W adds (W cosθ, W sinθ).
         let ua = s[U] + env.head_wind * ct;
         let wa = s[W] + env.head_wind * st;
         let airspeed = (ua * ua + wa * wa).sqrt();
         let alpha = wa.atan2(ua);
-        let wing_height = craft.wing_height(s[H], theta);
+        let wing_height = s[H] + craft.ge_ref.0 * st - craft.ge_ref.1 * ct;
         let mut out = ForceBreakdown {
             alpha,
             airspeed,
@@ -179,7 +184,7 @@ impl Model {
             out.cd = c.cd;
             out.cm = c.cm;
         }
-        let hf = hydro_forces(craft, env, self.hydro, s);
+        let hf = hydro_forces_sc(craft, env, self.hydro, s, st, ct);
         out.hydrostatic = hf.buoyancy;
         out.planing = hf.planing;
         out.friction = hf.friction;
@@ -199,16 +204,22 @@ impl Model {
     /// d(state)/dt at state `s` under controls `c` (paper eqs. 1–4 and the kinematics).
     #[inline]
     pub fn derivatives(&self, s: &StateVector, c: &Controls) -> StateVector {
-        let f = self.forces(s).total();
-        self.derivatives_from(s, c, &f)
+        let (st, ct) = s[THETA].sin_cos();
+        let f = self.forces_sc(s, st, ct).total();
+        self.rates(s, c, &f, st, ct)
     }
 
     /// The state derivative given the total non-gravity force `f` at `s`.
     #[inline]
     pub fn derivatives_from(&self, s: &StateVector, c: &Controls, f: &BodyForce) -> StateVector {
+        let (st, ct) = s[THETA].sin_cos();
+        self.rates(s, c, f, st, ct)
+    }
+
+    #[inline]
+    fn rates(&self, s: &StateVector, c: &Controls, f: &BodyForce, st: f64, ct: f64) -> StateVector {
         let craft = &*self.craft;
         let g = self.env.gravity;
-        let (st, ct) = s[THETA].sin_cos();
         let (u, w, q) = (s[U], s[W], s[Q]);
         let mut d = StateVector::zeros();
         d[X] = u * ct + w * st;

@@ -13,6 +13,8 @@ pub struct Propulsion {
     pub thrust_z: f64,
     /// Thrust-line inclination to body x, rad, positive up.
     pub thrust_angle: f64,
+    /// (sin, cos) of the inclination.
+    pub thrust_angle_sin_cos: (f64, f64),
     /// Engine time constant, s.
     pub time_constant: f64,
 }
@@ -25,6 +27,7 @@ impl Propulsion {
             speed_constant: c.speed_constant_ms,
             thrust_z: c.thrust_z_m,
             thrust_angle: c.thrust_angle_deg.to_radians(),
+            thrust_angle_sin_cos: c.thrust_angle_deg.to_radians().sin_cos(),
             time_constant: c.engine_time_constant_s,
         }
     }
@@ -39,7 +42,7 @@ impl Propulsion {
     /// Body-axis force (F_x, F_z) and moment M about the CG of a thrust `t`.
     #[inline]
     pub fn force(&self, t: f64) -> (f64, f64, f64) {
-        let (s, c) = self.thrust_angle.sin_cos();
+        let (s, c) = self.thrust_angle_sin_cos;
         let fx = t * c;
         let fz = -t * s;
         // The thrust acts on its line through (0, thrust_z): M = z F_x − x F_z.
@@ -58,6 +61,7 @@ mod tests {
             speed_constant: 30.0,
             thrust_z: -1.0,
             thrust_angle: 0.0,
+            thrust_angle_sin_cos: (0.0, 1.0),
             time_constant: 1.0,
         };
         assert!((p.thrust(1.0, 0.0) - 8e5 / 30.0).abs() < 1e-9);

@@ -3,8 +3,8 @@
 //! and the pitch damping it brings.
 
 use super::ground_effect::{cp_shift, induced_drag_factor, ram_lift_factor};
-use super::stall::{flat_plate_drag, flat_plate_lift, separation_weight};
-use super::{body_coefficients, AeroCoefficients, AeroInput};
+use super::stall::{flat_plate, separation_weight};
+use super::{AeroCoefficients, AeroInput};
 use crate::craft::config::{TailConfig, WingConfig};
 use std::f64::consts::PI;
 
@@ -120,10 +120,11 @@ impl AnalyticAero {
         let alpha_w = inp.alpha + self.incidence - self.zero_lift_alpha;
         let cl_attached = slope * alpha_w;
         let sep = separation_weight(alpha_w, self.stall_alpha, self.stall_sharpness);
-        let wing_cl = (1.0 - sep) * cl_attached + sep * flat_plate_lift(alpha_w);
+        let (plate_cl, plate_cd) = flat_plate(alpha_w);
+        let wing_cl = (1.0 - sep) * cl_attached + sep * plate_cl;
         let wing_cd = self.cd0
             + (1.0 - sep) * phi * cl_attached * cl_attached / (PI * self.oswald * self.aspect_ratio)
-            + sep * flat_plate_drag(alpha_w);
+            + sep * plate_cd;
         let wing_x = self.ac_x - cp_shift(h_c, self.cp_shift, self.cp_half) * self.chord;
         // Tail: downwash from the wing's lift, cut near the surface by the image vortices.
         let downwash = self.downwash_factor * phi * 2.0 * wing_cl / (PI * self.aspect_ratio);
@@ -133,12 +134,15 @@ impl AnalyticAero {
             + (inp.q * -self.tail_x / v).atan();
         let tail_attached = self.tail_slope * alpha_t;
         let sep_t = separation_weight(alpha_t, self.tail_stall_alpha, self.stall_sharpness);
-        let tail_cl = (1.0 - sep_t) * tail_attached + sep_t * flat_plate_lift(alpha_t);
+        let (plate_cl_t, plate_cd_t) = flat_plate(alpha_t);
+        let tail_cl = (1.0 - sep_t) * tail_attached + sep_t * plate_cl_t;
         let tail_cd = (1.0 - sep_t) * tail_attached * tail_attached / (PI * self.tail_oswald * self.tail_aspect_ratio)
-            + sep_t * flat_plate_drag(alpha_t);
+            + sep_t * plate_cd_t;
         // Moments about the CG from each force at its point: M = z F_x − x F_z.
-        let (wx, wz) = body_coefficients(wing_cl, wing_cd, inp.alpha);
-        let (tx, tz) = body_coefficients(tail_cl, tail_cd, inp.alpha);
+        let (sa, ca) = inp.alpha.sin_cos();
+        // Body-axis coefficients (paper eqs. 5–6) of each surface.
+        let (wx, wz) = (wing_cl * sa - wing_cd * ca, -wing_cl * ca - wing_cd * sa);
+        let (tx, tz) = (tail_cl * sa - tail_cd * ca, -tail_cl * ca - tail_cd * sa);
         let q_hat = inp.q * self.chord / (2.0 * v);
         let cm = self.cm0
             + (self.ac_z * wx - wing_x * wz) / self.chord

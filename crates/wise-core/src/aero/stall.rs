@@ -25,6 +25,15 @@ pub fn flat_plate_drag(alpha: f64) -> f64 {
     2.0 * s * s
 }
 
+/// Lift and drag of a flat plate in separated flow together ([`flat_plate_lift`],
+/// [`flat_plate_drag`]), with one sin/cos evaluation.
+#[inline]
+pub fn flat_plate(alpha: f64) -> (f64, f64) {
+    let (s, c) = alpha.sin_cos();
+    let s2 = s * s;
+    (2.0 * s.signum() * s2 * c, 2.0 * s2)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

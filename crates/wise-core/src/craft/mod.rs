@@ -60,6 +60,10 @@ pub struct Craft {
     pub actuators: Actuators,
     /// Static float in sea water.
     pub static_float: StaticFloat,
+    /// (sin, cos) of the forebody bottom angle θ_b0.
+    pub bottom_angle_sin_cos: (f64, f64),
+    /// 2ζ √(m / A_wp): the heave damping per unit waterplane area is this times √(ρ g).
+    pub damping_per_area: f64,
 }
 
 impl Craft {
@@ -124,10 +128,14 @@ impl Craft {
             ge_ref: (w.ge_ref_x_m, w.ge_ref_z_m),
             aero,
             keel_corners: hull.keel_corners(),
+            bottom_angle_sin_cos: hull.bottom_angle.sin_cos(),
             hull,
             tables,
             propulsion: Propulsion::from_config(&config.propulsion),
             actuators: Actuators::from_config(&config.actuators, &config.propulsion),
+            damping_per_area: 2.0
+                * config.hull.heave_damping_ratio
+                * (config.mass.mass_kg / static_float.waterplane.max(1e-6)).sqrt(),
             static_float,
             config,
         })

@@ -99,6 +99,12 @@ pub struct HullGeometry {
     pub afterbody_angle: f64,
     /// Deck depth below the CG, m.
     pub deck_z: f64,
+    /// tan β of the forebody.
+    pub tan_deadrise: f64,
+    /// tan θ_b0.
+    pub tan_bottom_angle: f64,
+    /// tan of the afterbody keel rise.
+    pub tan_afterbody_angle: f64,
 }
 
 impl HullGeometry {
@@ -108,6 +114,9 @@ impl HullGeometry {
         HullGeometry {
             beam: c.beam_m,
             deadrise: c.deadrise_deg.to_radians(),
+            tan_deadrise: c.deadrise_deg.to_radians().tan(),
+            tan_bottom_angle: c.bottom_angle_deg.to_radians().tan(),
+            tan_afterbody_angle: c.afterbody_keel_angle_deg.to_radians().tan(),
             step_x: c.step_x_m,
             step_z: c.step_keel_z_m,
             bottom_angle: c.bottom_angle_deg.to_radians(),
@@ -131,14 +140,14 @@ impl HullGeometry {
                     1.0
                 };
                 Section {
-                    keel_z: self.step_z - (x - self.step_x) * self.bottom_angle.tan(),
+                    keel_z: self.step_z - (x - self.step_x) * self.tan_bottom_angle,
                     half_beam: 0.5 * self.beam * taper,
-                    tan_deadrise: self.deadrise.tan(),
+                    tan_deadrise: self.tan_deadrise,
                     deck_z: self.deck_z,
                 }
             }
             HullPart::Afterbody => Section {
-                keel_z: self.step_z - self.step_height - (self.step_x - x) * self.afterbody_angle.tan(),
+                keel_z: self.step_z - self.step_height - (self.step_x - x) * self.tan_afterbody_angle,
                 half_beam: 0.5 * self.beam,
                 tan_deadrise: 0.0,
                 deck_z: self.deck_z,

@@ -208,6 +208,9 @@ mod tests {
             step_height: 0.0,
             afterbody_angle: 0.0,
             deck_z: 1.0 - depth,
+            tan_deadrise: 0.0,
+            tan_bottom_angle: 0.0,
+            tan_afterbody_angle: 0.0,
         }
     }
 
@@ -276,6 +279,7 @@ mod tests {
         // A whole vee prism hull at level trim, 6 m long, wetted below the chine.
         let hull = HullGeometry {
             deadrise: beta,
+            tan_deadrise: beta.tan(),
             taper_x: 3.0,
             ..box_hull(6.0, 2.0, 3.0)
         };
@@ -289,6 +293,7 @@ mod tests {
         let beta = 15f64.to_radians();
         let hull = HullGeometry {
             deadrise: beta,
+            tan_deadrise: beta.tan(),
             ..box_hull(4.0, 4.0, 5.0)
         };
         let th = 0.02_f64;

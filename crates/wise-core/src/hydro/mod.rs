@@ -16,7 +16,7 @@ use crate::craft::Craft;
 use crate::environment::Environment;
 use crate::error::WiseError;
 use crate::smooth::smoothstep;
-use crate::state::{earth_velocity, StateVector, H, Q, THETA, U};
+use crate::state::{StateVector, H, Q, THETA, U, W};
 use friction::schoenherr_cf;
 use hydrostatics::Immersion;
 use planing::{savitsky_with_buoyancy, shuford_buoyant_lift, wetted_lengths, PlaningInput, SHUFORD_TRIM_DEG};
@@ -103,6 +103,12 @@ impl BodyForce {
     #[inline]
     pub fn from_earth(fh: f64, fv: f64, x: f64, z: f64, theta: f64) -> BodyForce {
         let (s, c) = theta.sin_cos();
+        Self::from_earth_sc(fh, fv, x, z, s, c)
+    }
+
+    /// As [`BodyForce::from_earth`], with sinθ and cosθ given.
+    #[inline]
+    pub fn from_earth_sc(fh: f64, fv: f64, x: f64, z: f64, s: f64, c: f64) -> BodyForce {
         let fx = fh * c + fv * s;
         let fz = fh * s - fv * c;
         BodyForce {
@@ -153,12 +159,12 @@ impl HydroForces {
 
 /// Buoyancy of an immersion: ρ g D upwards through the centroid (eqs. 10–12).
 #[inline]
-fn buoyancy(im: &Immersion, rho_g: f64, theta: f64) -> BodyForce {
+fn buoyancy(im: &Immersion, rho_g: f64, st: f64, ct: f64) -> BodyForce {
     if im.volume <= 0.0 {
         return BodyForce::default();
     }
     let (cx, cz) = im.centroid();
-    BodyForce::from_earth(0.0, rho_g * im.volume, cx, cz, theta)
+    BodyForce::from_earth_sc(0.0, rho_g * im.volume, cx, cz, st, ct)
 }
 
 /// Skin friction of an immersion moving at body speed `u`: ½ρ u|u| S (C_f + ΔC_f) aft,
@@ -183,15 +189,28 @@ fn skin_friction(im: &Immersion, u: f64, env: &Environment, roughness: f64) -> B
 /// static float has the craft's damping ratio ζ: c = 2ζ √(ρ g m / A_wp).
 #[inline]
 pub fn damping_coefficient(craft: &Craft, env: &Environment) -> f64 {
-    let a = craft.static_float.waterplane.max(1e-6);
-    2.0 * craft.config.hull.heave_damping_ratio * (env.water_density * env.gravity * craft.mass / a).sqrt()
+    craft.damping_per_area * (env.water_density * env.gravity).sqrt()
 }
 
 /// The water forces on `craft` in state `s`.
 pub fn hydro_forces(craft: &Craft, env: &Environment, method: HydroMethod, s: &StateVector) -> HydroForces {
+    let (st, ct) = s[THETA].sin_cos();
+    hydro_forces_sc(craft, env, method, s, st, ct)
+}
+
+/// As [`hydro_forces`], with sinθ and cosθ of the state given.
+pub fn hydro_forces_sc(
+    craft: &Craft,
+    env: &Environment,
+    method: HydroMethod,
+    s: &StateVector,
+    st: f64,
+    ct: f64,
+) -> HydroForces {
     let theta = s[THETA];
     let hull = &craft.hull;
-    let (vx, vh) = earth_velocity(s);
+    let vx = s[U] * ct + s[W] * st;
+    let vh = s[U] * st - s[W] * ct;
     let cv = vx.max(0.0) / (env.gravity * hull.beam).sqrt();
     let trim_deg = (theta + hull.bottom_angle).to_degrees();
     let mut out = HydroForces {
@@ -199,7 +218,12 @@ pub fn hydro_forces(craft: &Craft, env: &Environment, method: HydroMethod, s: &S
         trim_deg,
         ..HydroForces::default()
     };
-    if env.water_density <= 0.0 || hull::lowest_point_height(&craft.keel_corners, s[H], theta) >= 0.0 {
+    let lowest = craft
+        .keel_corners
+        .iter()
+        .map(|&(x, z)| s[H] + x * st - z * ct)
+        .fold(f64::INFINITY, f64::min);
+    if env.water_density <= 0.0 || lowest >= 0.0 {
         return out;
     }
     let rho_g = env.water_density * env.gravity;
@@ -210,10 +234,8 @@ pub fn hydro_forces(craft: &Craft, env: &Environment, method: HydroMethod, s: &S
     // Damping: −c ∫ B(x) (ḣ + q x cosθ) dx, vertically, over the whole waterplane.
     let c = damping_coefficient(craft, env);
     let wp = fore.plus(&aft);
-    let ct = theta.cos();
     let f_up = -c * (wp.waterplane * vh + wp.waterplane_x * s[Q] * ct);
     let m_damp = -c * (wp.waterplane_x * vh * ct + wp.waterplane_xx * s[Q] * ct * ct);
-    let (st, _) = theta.sin_cos();
     out.damping = BodyForce {
         fx: f_up * st,
         fz: -f_up * ct,
@@ -221,8 +243,8 @@ pub fn hydro_forces(craft: &Craft, env: &Environment, method: HydroMethod, s: &S
     };
 
     // Afterbody: always hydrostatic.
-    let aft_b = buoyancy(&aft, rho_g, theta);
-    let fore_b = buoyancy(&fore, rho_g, theta);
+    let aft_b = buoyancy(&aft, rho_g, st, ct);
+    let fore_b = buoyancy(&fore, rho_g, st, ct);
 
     let w = match method {
         HydroMethod::Hydrostatic => 0.0,
@@ -239,7 +261,7 @@ pub fn hydro_forces(craft: &Craft, env: &Environment, method: HydroMethod, s: &S
         out.friction = aft_f.plus(fore_f.scaled(1.0 - w));
     }
     if w > 0.0 {
-        let (p, f, lambda) = planing_forebody(craft, env, s, vx);
+        let (p, f, lambda) = planing_forebody(craft, env, s, vx, vh, st, ct);
         out.planing = p.scaled(w);
         out.friction = out.friction.plus(f.scaled(w));
         out.lambda = lambda;
@@ -249,10 +271,17 @@ pub fn hydro_forces(craft: &Craft, env: &Environment, method: HydroMethod, s: &S
 
 /// Savitsky's forces on the forebody as a planing surface whose transom is the step:
 /// (pressure lift and drag, friction, λ), body axes about the CG.
-fn planing_forebody(craft: &Craft, env: &Environment, s: &StateVector, speed: f64) -> (BodyForce, BodyForce, f64) {
+fn planing_forebody(
+    craft: &Craft,
+    env: &Environment,
+    s: &StateVector,
+    speed: f64,
+    vh: f64,
+    st: f64,
+    ct: f64,
+) -> (BodyForce, BodyForce, f64) {
     let hull = &craft.hull;
     let theta = s[THETA];
-    let (st, ct) = theta.sin_cos();
     let draft = -(s[H] + hull.step_x * st - hull.step_z * ct);
     let tau = (theta + hull.bottom_angle).max(planing::validity::TRIM_MIN_DEG.to_radians());
     let (lk, lc) = wetted_lengths(draft, tau, hull.beam, hull.deadrise);
@@ -263,8 +292,8 @@ fn planing_forebody(craft: &Craft, env: &Environment, s: &StateVector, speed: f6
         return (BodyForce::default(), BodyForce::default(), 0.0);
     }
     // Upward velocity of the middle of the wetted keel, for the dynamic trim.
-    let x_mid = hull.step_x + 0.5 * lk * hull.bottom_angle.cos();
-    let (_, vh) = earth_velocity(s);
+    let (sb, cb) = (craft.bottom_angle_sin_cos.0, craft.bottom_angle_sin_cos.1);
+    let x_mid = hull.step_x + 0.5 * lk * cb;
     let v_up = vh + s[Q] * x_mid * ct;
     let heave_angle_deg = (-v_up).atan2(speed.max(1.0)).to_degrees();
     let inp = PlaningInput {
@@ -295,10 +324,9 @@ fn planing_forebody(craft: &Craft, env: &Environment, s: &StateVector, speed: f6
         let mixed = (1.0 - shuford_share) * f.lift_buoyant + shuford_share * sh;
         f = savitsky_with_buoyancy(&inp, Some(mixed));
     }
-    let (cb, sb) = (hull.bottom_angle.cos(), hull.bottom_angle.sin());
     let x_cp = hull.step_x + f.cp_from_step * cb;
     let z_cp = hull.step_z - f.cp_from_step * sb;
-    let pressure = BodyForce::from_earth(-f.pressure_drag, f.lift, x_cp, z_cp, theta);
-    let friction = BodyForce::from_earth(-f.friction_drag, 0.0, x_cp, z_cp, theta);
+    let pressure = BodyForce::from_earth_sc(-f.pressure_drag, f.lift, x_cp, z_cp, st, ct);
+    let friction = BodyForce::from_earth_sc(-f.friction_drag, 0.0, x_cp, z_cp, st, ct);
     (pressure, friction, lambda)
 }

@@ -106,8 +106,9 @@ pub fn wetted_lengths(keel_draft: f64, trim: f64, beam: f64, deadrise: f64) -> (
     if keel_draft <= 0.0 || trim <= 0.0 {
         return (0.0, 0.0);
     }
-    let lk = keel_draft / trim.sin();
-    let lc = (lk - beam * deadrise.tan() / (std::f64::consts::PI * trim.tan())).max(0.0);
+    let (st, ct) = trim.sin_cos();
+    let lk = keel_draft / st;
+    let lc = (lk - beam * deadrise.tan() * ct / (std::f64::consts::PI * st)).max(0.0);
     (lk, lc)
 }
 
@@ -149,12 +150,13 @@ pub fn savitsky_with_buoyancy(inp: &PlaningInput, buoyant_lift: Option<f64>) -> 
     let tau_dyn = (inp.trim_deg + inp.heave_angle_deg).clamp(0.0, TRIM_MAX_DEG);
     let q_b2 = 0.5 * inp.rho * speed * speed * b * b;
     let c_dyn = tau_dyn.powf(1.1) * 0.0120 * lambda.sqrt();
-    let c_buo = tau11 * 0.0055 * lambda.powf(2.5) / (cv * cv);
+    let lambda25 = lambda * lambda * lambda.sqrt();
+    let c_buo = tau11 * 0.0055 * lambda25 / (cv * cv);
     let c_l0 = c_dyn + c_buo;
     let c_lbeta = deadrise_lift(c_l0, beta);
     let reduction = if c_l0 > 0.0 { c_lbeta / c_l0 } else { 0.0 };
     let lift_dynamic = q_b2 * c_dyn * reduction;
-    let savitsky_buoyant = 0.5 * inp.rho * inp.g * b * b * b * tau11 * 0.0055 * lambda.powf(2.5) * reduction;
+    let savitsky_buoyant = 0.5 * inp.rho * inp.g * b * b * b * tau11 * 0.0055 * lambda25 * reduction;
     let lift_buoyant = buoyant_lift.unwrap_or(savitsky_buoyant);
     let lift = lift_dynamic + lift_buoyant;
     // Centre of pressure: dynamic part at 0.75 λb, buoyant part at λb/3 (Savitsky 1964).
@@ -164,14 +166,14 @@ pub fn savitsky_with_buoyancy(inp: &PlaningInput, buoyant_lift: Option<f64>) -> 
         0.75 * lambda * b
     };
     // Mean bottom velocity (Savitsky 1964): V_m = V √(1 − C_Ld,β/(λ cosτ)).
-    let tau_r = tau.to_radians();
+    let (sin_tau, cos_tau) = tau.to_radians().sin_cos();
     let c_ld_beta = deadrise_lift(c_dyn, beta);
-    let vm = speed * (1.0 - c_ld_beta / (lambda * tau_r.cos())).max(0.0).sqrt();
+    let vm = speed * (1.0 - c_ld_beta / (lambda * cos_tau)).max(0.0).sqrt();
     let re = vm * lambda * b / inp.nu;
     let cf = schoenherr_cf(re) + inp.roughness;
     let d_f = 0.5 * inp.rho * vm * vm * lambda * b * b * cf / beta.to_radians().cos();
-    let pressure_drag = lift * tau_r.tan();
-    let friction_drag = d_f / tau_r.cos();
+    let pressure_drag = lift * sin_tau / cos_tau;
+    let friction_drag = d_f / cos_tau;
     PlaningForces {
         lift,
         lift_dynamic,
