@@ -21,7 +21,6 @@ import time
 from pathlib import Path
 
 import numpy as np
-
 import wise_gym
 
 BLOCK_STEPS = 20
@@ -68,7 +67,9 @@ def rust_rates(sizes: list[int]) -> dict[tuple[int, int], float]:
 
 
 def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
     parser.add_argument("--sizes", default="1,64,1024,4096,65536")
     parser.add_argument("--repeats", type=int, default=7)
     parser.add_argument("--skip-rust", action="store_true", help="Python figures only")
@@ -95,7 +96,9 @@ def main() -> int:
         args.markdown.write_text(table + "\n")
     if args.json:
         rows = [
-            {"n": n, "threads": t, "python": py[(n, t)], "rust": rust.get((n, t))} for n in sizes for t in (1, 2)
+            {"n": n, "threads": t, "python": py[(n, t)], "rust": rust.get((n, t))}
+            for n in sizes
+            for t in (1, 2)
         ]
         args.json.write_text(json.dumps(rows, indent=2) + "\n")
     return 0

@@ -17,6 +17,7 @@ from .errors import (
     UnknownCraftError,
     WiseError,
 )
+from .registration import register_envs
 
 __all__ = [
     "ConvergenceError",
@@ -32,3 +33,5 @@ __all__ = [
     "physics",
     "takeoff",
 ]
+
+register_envs()

@@ -17,7 +17,8 @@
 //! - [`integrator`]: RK4 and the adaptive reference;
 //! - [`trim`], [`linearize`], [`report`]: steady flight, Jacobians, the stability report;
 //! - [`batch`]: many craft stepped in parallel, with per-craft random streams;
-//! - [`scenario`]: the paper's scripted take-off.
+//! - [`scenario`]: the paper's scripted take-off;
+//! - [`task`]: the reinforcement-learning tasks (observations, rewards, episodes).
 
 pub mod actuators;
 pub mod aero;
@@ -35,6 +36,7 @@ pub mod report;
 pub mod scenario;
 pub mod smooth;
 pub mod state;
+pub mod task;
 pub mod trim;
 
 pub use craft::{Craft, CraftConfig};

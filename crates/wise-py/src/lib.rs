@@ -5,6 +5,7 @@ mod error;
 mod physics;
 mod simulator;
 mod takeoff;
+mod task;
 
 use pyo3::prelude::*;
 
@@ -13,6 +14,7 @@ use pyo3::prelude::*;
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add_class::<simulator::Simulator>()?;
+    m.add_class::<task::TaskBatch>()?;
     physics::register(m)?;
     takeoff::register(m)?;
     m.add_function(wrap_pyfunction!(error::debug_panic, m)?)?;

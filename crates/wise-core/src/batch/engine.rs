@@ -76,7 +76,7 @@ pub fn craft_rng(seed: u64, index: usize) -> ChaCha8Rng {
 /// Advance one craft by one control step of `substeps` RK4 steps; `false` (and the state
 /// left as it was) if the result is not finite.
 #[inline]
-fn advance(model: &Model, s: &mut StateVector, c: &Controls, dt: f64, substeps: usize) -> bool {
+pub(crate) fn advance(model: &Model, s: &mut StateVector, c: &Controls, dt: f64, substeps: usize) -> bool {
     let mut y = *s;
     for _ in 0..substeps {
         y = rk4_step(|x| model.derivatives(x, c), &y, dt);

@@ -5,5 +5,6 @@
 mod engine;
 mod start;
 
-pub use engine::{BatchConfig, BatchEngine, SERIAL_BELOW};
+pub(crate) use engine::advance;
+pub use engine::{craft_rng, BatchConfig, BatchEngine, SERIAL_BELOW};
 pub use start::StartDistribution;

@@ -1,0 +1,13 @@
+//! Reinforcement-learning tasks on the batch of craft: observations, actions, shaped
+//! rewards, termination and truncation, episode bookkeeping and autoreset — computed here,
+//! configured from Python, presented there as Gymnasium and stable-baselines3 environments.
+
+pub mod batch;
+pub mod config;
+pub mod episode;
+pub mod observation;
+
+pub use batch::{action_to_controls, AutoReset, CraftOutput, TaskBatch, REASON_NAMES};
+pub use config::{TaskConfig, TaskKind};
+pub use episode::{Reason, EPISODE_NAMES, TERM_NAMES};
+pub use observation::{OBS_DIM, OBS_NAMES, OBS_SCALES, OBS_UNITS};

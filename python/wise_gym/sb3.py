@@ -1,0 +1,147 @@
+"""A stable-baselines3 ``VecEnv`` on the Rust batch engine (SB3 does not take Gymnasium vector envs).
+
+``WiseVecEnv(task=..., num_envs=N)`` steps N craft in one call with SB3's conventions: ``reset()``
+returns observations only (infos in ``reset_infos``), same-step autoreset, each info with
+``terminal_observation`` and ``"TimeLimit.truncated"`` when its episode ends. ``VecMonitor`` and
+``VecNormalize`` work on top of it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import gymnasium as gym
+import numpy as np
+from stable_baselines3.common.vec_env import VecEnv
+
+from ._core import TaskBatch
+from .envs import TASKS, _Config, _entropy_seeds, _single_info, action_space, observation_space
+
+__all__ = ["WiseVecEnv"]
+
+
+class WiseVecEnv(VecEnv):
+    """N WiSE craft as an SB3 ``VecEnv``.
+
+    Args:
+        task: a task id (``"WiSE-TakeOff-v0"``, ``"WiSE-GroundEffect-v0"``), a task name
+            (``"takeoff"``, ``"ground_effect"``) or a task ``.toml`` path.
+        num_envs, craft, hydro, dt, substeps, num_threads: as for ``wise_gym.envs.WiseVectorEnv``.
+    """
+
+    def __init__(
+        self,
+        task: str = "takeoff",
+        num_envs: int = 1,
+        craft: str = "wise18",
+        hydro: str = "planing",
+        dt: float = 0.025,
+        substeps: int = 2,
+        num_threads: int | None = None,
+    ) -> None:
+        task_file = TASKS.get(task, task)
+        self._config = _Config(task_file, craft, hydro, dt, substeps, num_threads)
+        self._batch = TaskBatch(
+            task=task_file,
+            craft=craft,
+            hydro=hydro,
+            num_envs=num_envs,
+            dt=dt,
+            substeps=substeps,
+            num_threads=num_threads,
+            autoreset_mode="same_step",
+        )
+        super().__init__(num_envs, observation_space(len(self._batch.obs_names)), action_space())
+        self._actions: np.ndarray | None = None
+        self._rng = np.random.default_rng()
+        self._seeded = False
+        self.metadata = {"render_modes": []}
+
+    # -- VecEnv API ------------------------------------------------------------------------------
+    def reset(self) -> np.ndarray:
+        if any(s is not None for s in self._seeds):
+            seeds = np.array([s if s is not None else 0 for s in self._seeds], dtype=np.uint64)
+        elif not self._seeded:
+            seeds = _entropy_seeds(self._rng, self.num_envs)
+        else:
+            seeds = None
+        self._seeded = True
+        out = self._batch.reset(seeds=seeds)
+        self.reset_infos = [{} for _ in range(self.num_envs)]
+        self._reset_seeds()
+        self._reset_options()
+        return out["obs"].copy()
+
+    def step_async(self, actions: np.ndarray) -> None:
+        self._actions = np.asarray(actions, dtype=np.float32).reshape(self.num_envs, 2)
+
+    def step_wait(self):
+        if self._actions is None:
+            raise RuntimeError("step_wait() called without step_async()")
+        out = self._batch.step(self._actions)
+        self._actions = None
+        terminated, truncated = out["terminated"], out["truncated"]
+        dones = terminated | truncated
+        infos: list[dict[str, Any]] = []
+        for i in range(self.num_envs):
+            info = _single_info(self._batch, out, i, bool(dones[i]))
+            info["TimeLimit.truncated"] = bool(truncated[i] and not terminated[i])
+            if dones[i]:
+                info["terminal_observation"] = out["final_obs"][i].copy()
+                self.reset_infos[i] = {}
+            infos.append(info)
+        return out["obs"].copy(), out["reward"].astype(np.float32), dones.copy(), infos
+
+    def close(self) -> None:
+        self._batch = None  # type: ignore[assignment]
+
+    def seed(self, seed: int | None = None) -> Sequence[int | None]:
+        if seed is None:
+            seed = int(self._rng.integers(0, 2**31 - 1))
+        self._seeds = [seed + i for i in range(self.num_envs)]
+        return self._seeds
+
+    # The craft are not separate Python objects: attributes are those of the vector env,
+    # the same for every index.
+    def get_attr(self, attr_name: str, indices: Any = None) -> list[Any]:
+        value = getattr(self, attr_name)
+        return [value for _ in self._get_indices(indices)]
+
+    def set_attr(self, attr_name: str, value: Any, indices: Any = None) -> None:
+        if list(self._get_indices(indices)) != list(range(self.num_envs)):
+            raise ValueError(
+                f"set_attr: {attr_name!r} is shared by all craft; it can only be set for all indices"
+            )
+        setattr(self, attr_name, value)
+
+    def env_method(
+        self, method_name: str, *method_args: Any, indices: Any = None, **method_kwargs: Any
+    ) -> list[Any]:
+        method = getattr(self, method_name)
+        return [method(*method_args, **method_kwargs) for _ in self._get_indices(indices)]
+
+    def env_is_wrapped(self, wrapper_class: type[gym.Wrapper], indices: Any = None) -> list[bool]:
+        return [False for _ in self._get_indices(indices)]
+
+    def _get_indices(self, indices: Any) -> Iterable[int]:
+        if indices is None:
+            return range(self.num_envs)
+        if isinstance(indices, int):
+            return [indices]
+        return list(indices)
+
+    # -- extras ----------------------------------------------------------------------------------
+    @property
+    def task(self) -> str:
+        return self._config.kwargs["task"]
+
+    @property
+    def obs_names(self) -> list[str]:
+        return list(self._batch.obs_names)
+
+    def __getstate__(self) -> dict[str, Any]:
+        return {"num_envs": self.num_envs, "kwargs": self._config.kwargs}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__init__(num_envs=state["num_envs"], **state["kwargs"])
