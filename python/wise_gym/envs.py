@@ -132,7 +132,7 @@ class WiseEnv(gym.Env):
             seeds = None
         self._seeded = True
         out = self._batch.reset(seeds=seeds)
-        return out["obs"][0].copy(), {}
+        return out["obs"][0].copy(), {"potential": float(out["potential"][0])}
 
     def step(self, action):
         a = np.asarray(action, dtype=np.float32).reshape(1, 2)
@@ -161,6 +161,7 @@ class WiseEnv(gym.Env):
 
 def _single_info(batch: TaskBatch, out: dict[str, np.ndarray], i: int, done: bool) -> dict[str, Any]:
     info: dict[str, Any] = {f"reward_{n}": float(out["terms"][i, k]) for k, n in enumerate(batch.term_names)}
+    info["potential"] = float(out["potential"][i])
     if done:
         info["is_success"] = bool(out["success"][i])
         info["reason"] = int(out["reason"][i])
@@ -256,7 +257,8 @@ class WiseVectorEnv(gym.vector.VectorEnv):
             self._seeded = True
             out = self._batch.reset(seeds=seeds, mask=mask)
         obs = out["obs"].copy()
-        return obs, {}
+        reset = out["reset"].copy() if mask is None else mask.copy()
+        return obs, {"potential": np.where(reset, out["potential"], 0.0), "_potential": reset}
 
     def step(self, actions):
         out = self._batch.step(np.asarray(actions, dtype=np.float32))
@@ -276,6 +278,8 @@ class WiseVectorEnv(gym.vector.VectorEnv):
         for k, key in enumerate(self._term_keys):
             step_info[key] = out["terms"][:, k].copy()
             step_info["_" + key] = stepped.copy()
+        step_info["potential"] = out["potential"].copy()
+        step_info["_potential"] = np.ones(self.num_envs, bool)
         if done.any():
             step_info["is_success"] = out["success"] & done
             step_info["_is_success"] = done.copy()
@@ -291,11 +295,13 @@ class WiseVectorEnv(gym.vector.VectorEnv):
         infos: dict[str, Any] = {}
         keep = ~done
         for key, value in step_info.items():
-            if key.startswith("_"):
+            if key.startswith("_") or key in ("is_success", "reason") or key.startswith("ep_"):
                 continue
-            if key in ("is_success", "reason") or key.startswith("ep_"):
-                continue
-            if keep.any():
+            if key == "potential":
+                # Ended craft carry their reset info: the potential of the new start.
+                infos[key] = value
+                infos["_" + key] = np.ones(self.num_envs, bool)
+            elif keep.any():
                 infos[key] = np.where(keep, value, 0.0)
                 infos["_" + key] = keep & step_info["_" + key]
         final_obs = np.full(self.num_envs, None, dtype=object)
@@ -303,10 +309,12 @@ class WiseVectorEnv(gym.vector.VectorEnv):
             final_obs[i] = out["final_obs"][i].copy()
         final_info = {}
         for key, value in step_info.items():
-            if key.startswith("_"):
+            if key.startswith("_") or key == "potential":
                 continue
             final_info[key] = np.where(done, value, np.zeros_like(value))
             final_info["_" + key] = done.copy()
+        final_info["potential"] = np.where(done, out["final_potential"], 0.0)
+        final_info["_potential"] = done.copy()
         infos["final_obs"] = final_obs
         infos["_final_obs"] = done.copy()
         infos["final_info"] = final_info

@@ -52,6 +52,7 @@ class WiseVecEnv(VecEnv):
             num_threads=num_threads,
             autoreset_mode="same_step",
         )
+        self.render_mode: str | None = None
         super().__init__(num_envs, observation_space(len(self._batch.obs_names)), action_space())
         self._actions: np.ndarray | None = None
         self._rng = np.random.default_rng()

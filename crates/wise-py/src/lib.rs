@@ -1,6 +1,7 @@
 //! The compiled module `wise_gym._core`: thin PyO3 bindings to `wise-core`.
 
 mod arrays;
+mod crafts;
 mod error;
 mod physics;
 mod simulator;

@@ -8,7 +8,6 @@ use wise_core::hydro::friction::schoenherr_cf_exact;
 use wise_core::hydro::hull::HullPart;
 use wise_core::hydro::hydrostatics::integrate_part;
 use wise_core::hydro::planing::{savitsky as core_savitsky, PlaningInput};
-use wise_core::Craft;
 
 use crate::error::{argument, IntoPy};
 
@@ -88,9 +87,14 @@ fn schoenherr_cf<'py>(py: Python<'py>, re: &Bound<'py, PyAny>) -> PyResult<Py<Py
             .into_any()
             .unbind());
     }
+    // Any numeric array (ints too) as float64.
+    let re = py
+        .import("numpy")?
+        .call_method1("asarray", (re, "float64"))
+        .map_err(|_| argument("re", "expected a number or a numeric array"))?;
     let arr = re
         .extract::<numpy::PyReadonlyArrayDyn<'py, f64>>()
-        .map_err(|_| argument("re", "expected a float or a float64 array"))?;
+        .map_err(|_| argument("re", "expected a number or a numeric array"))?;
     let shape = arr.shape().to_vec();
     let vals: Vec<f64> = arr.as_array().iter().map(|&v| schoenherr_cf_exact(v)).collect();
     if arr.as_array().iter().any(|v| !v.is_finite()) {
@@ -137,7 +141,7 @@ fn buoyancy<'py>(
     g: f64,
 ) -> PyResult<Bound<'py, PyDict>> {
     let (h, th) = (finite("height", height)?, finite("pitch", pitch)?);
-    let c = Craft::load(craft).py()?;
+    let c = crate::crafts::load(craft).py()?;
     let n = c.config.hull.sections;
     let im = integrate_part(&c.hull, HullPart::Forebody, h, th, n).plus(&integrate_part(
         &c.hull,

@@ -1,14 +1,12 @@
 //! `Simulator`: the batch engine as a Python class over numpy arrays.
 
-use std::sync::Arc;
-
 use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyUntypedArrayMethods, ToPyArray};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyTuple};
 use wise_core::batch::{BatchConfig, BatchEngine};
 use wise_core::linearize::linearize;
 use wise_core::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM, STATE_NAMES};
-use wise_core::{Craft, Environment, HydroMethod, Model, FORCE_NAMES};
+use wise_core::{Environment, HydroMethod, Model, FORCE_NAMES};
 
 use crate::arrays;
 use crate::error::{argument, IntoPy};
@@ -40,11 +38,17 @@ fn to_controls(flat: &[f64]) -> Vec<Controls> {
 impl Simulator {
     /// Copy the engine's states into the Python-visible buffer.
     fn publish(&self, py: Python<'_>) -> PyResult<()> {
+        // The buffer is read-only to Python (writing to it would not change the craft):
+        // lift the flag for the copy, then set it again.
         let arr = self.state.bind(py);
-        arr.readwrite()
+        arr.getattr("flags")?.setattr("writeable", true)?;
+        let copied = arr
+            .readwrite()
             .as_slice_mut()
             .map(|out| self.engine.copy_states_to(out))
-            .map_err(|e| argument("state", e.to_string()))
+            .map_err(|e| argument("state", e.to_string()));
+        arr.getattr("flags")?.setattr("writeable", false)?;
+        copied
     }
 }
 
@@ -60,8 +64,9 @@ impl Simulator {
         dt: f64,
         substeps: i64,
         num_threads: Option<i64>,
-        seed: u64,
+        seed: i128,
     ) -> PyResult<Self> {
+        let seed = u64::try_from(seed).map_err(|_| argument("seed", format!("must be in [0, 2**64), got {seed}")))?;
         let num_craft = positive("num_craft", num_craft)?;
         let substeps = positive("substeps", substeps)?;
         let num_threads = num_threads.map(|t| positive("num_threads", t)).transpose()?;
@@ -69,7 +74,7 @@ impl Simulator {
         let name = craft.to_string();
         let engine = py
             .detach(|| -> wise_core::Result<BatchEngine> {
-                let model = Model::new(Arc::new(Craft::load(&name)?), Environment::default(), method);
+                let model = Model::new(crate::crafts::load(&name)?, Environment::default(), method);
                 BatchEngine::new(
                     model,
                     BatchConfig {
@@ -197,17 +202,21 @@ impl Simulator {
     }
 
     /// Restart every craft's random stream from `seed` (stream i for craft i).
-    fn reseed(&mut self, seed: u64) {
+    fn reseed(&mut self, seed: i128) -> PyResult<()> {
+        let seed = u64::try_from(seed).map_err(|_| argument("seed", format!("must be in [0, 2**64), got {seed}")))?;
         self.engine.reseed(seed);
+        Ok(())
     }
 
     /// One control step: `controls` (N, 2) = throttle command in [0, 1], elevator command
     /// in rad. Returns `state`. The GIL is released while the craft are stepped.
     fn step<'py>(&mut self, py: Python<'py>, controls: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray2<f64>>> {
         let n = self.engine.len();
-        let c = arrays::matrix(controls, "controls", Some(n), CONTROL_DIM)?;
-        let flat = c.as_slice().map_err(|e| argument("controls", e.to_string()))?;
-        let controls = to_controls(flat);
+        let controls = {
+            // Copy the commands out and release the borrow: they may be a view of `state`.
+            let c = arrays::matrix(controls, "controls", Some(n), CONTROL_DIM)?;
+            to_controls(c.as_slice().map_err(|e| argument("controls", e.to_string()))?)
+        };
         let engine = &mut self.engine;
         py.detach(|| engine.step(&controls)).py()?;
         self.publish(py)?;
@@ -218,10 +227,14 @@ impl Simulator {
     /// being the current ones; the simulator ends at the last.
     fn rollout<'py>(&mut self, py: Python<'py>, controls: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyArray3<f64>>> {
         let n = self.engine.len();
-        let c = arrays::tensor3(controls, "controls", n, CONTROL_DIM)?;
-        let steps = c.shape()[0];
-        let flat = c.as_slice().map_err(|e| argument("controls", e.to_string()))?;
-        let controls = to_controls(flat);
+        let (controls, steps) = {
+            let c = arrays::tensor3(controls, "controls", n, CONTROL_DIM)?;
+            let steps = c.shape()[0];
+            (
+                to_controls(c.as_slice().map_err(|e| argument("controls", e.to_string()))?),
+                steps,
+            )
+        };
         let engine = &mut self.engine;
         let out = py.detach(|| engine.rollout(&controls, steps)).py()?;
         self.publish(py)?;
@@ -279,8 +292,11 @@ impl Simulator {
     ) -> PyResult<Bound<'py, PyTuple>> {
         let s = arrays::vector(state, "state", STATE_DIM)?;
         let c = arrays::vector(controls, "controls", CONTROL_DIM)?;
-        if s.iter().chain(&c).any(|v| !v.is_finite()) {
-            return Err(argument("state", "state and controls must be finite"));
+        if let Some(v) = s.iter().find(|v| !v.is_finite()) {
+            return Err(argument("state", format!("must be finite, got {v}")));
+        }
+        if let Some(v) = c.iter().find(|v| !v.is_finite()) {
+            return Err(argument("controls", format!("must be finite, got {v}")));
         }
         let l = linearize(
             self.engine.model(),

@@ -1,13 +1,11 @@
 //! The paper's scripted take-off, from Python.
 
-use std::sync::Arc;
-
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use wise_core::scenario::{run_takeoff, TakeoffSpec};
 use wise_core::state::STATE_DIM;
-use wise_core::{Craft, Environment, HydroMethod, Model};
+use wise_core::{Environment, HydroMethod, Model};
 
 use crate::error::{argument, IntoPy};
 
@@ -29,7 +27,7 @@ fn takeoff<'py>(
     let name = craft.to_string();
     let (result, spec) = py
         .detach(|| -> wise_core::Result<_> {
-            let model = Model::new(Arc::new(Craft::load(&name)?), Environment::default(), method);
+            let model = Model::new(crate::crafts::load(&name)?, Environment::default(), method);
             let spec = TakeoffSpec::paper(substeps as usize);
             Ok((run_takeoff(&model, &spec), spec))
         })

@@ -1,8 +1,6 @@
 //! `TaskBatch`: the reinforcement-learning tasks of the core over numpy buffers; the
 //! Gymnasium and stable-baselines3 classes of `wise_gym` are built on it.
 
-use std::sync::Arc;
-
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -10,7 +8,7 @@ use wise_core::task::{
     AutoReset, TaskBatch as CoreBatch, TaskConfig, EPISODE_NAMES, OBS_DIM, OBS_NAMES, OBS_SCALES, OBS_UNITS,
     REASON_NAMES, TERM_NAMES,
 };
-use wise_core::{Craft, Environment, HydroMethod, Model};
+use wise_core::{Environment, HydroMethod, Model};
 
 use crate::arrays;
 use crate::error::{argument, IntoPy};
@@ -27,6 +25,8 @@ struct Buffers {
     episode: Py<PyArray2<f64>>,
     final_obs: Py<PyArray2<f32>>,
     reset: Py<PyArray1<bool>>,
+    potential: Py<PyArray1<f64>>,
+    final_potential: Py<PyArray1<f64>>,
 }
 
 /// N episodes of one task, stepped in parallel.
@@ -66,6 +66,10 @@ impl TaskBatch {
         let mut success = b.success.bind(py).readwrite();
         let mut episode = b.episode.bind(py).readwrite();
         let mut reset = b.reset.bind(py).readwrite();
+        let mut potential = b.potential.bind(py).readwrite();
+        let potential = potential.as_slice_mut().map_err(err)?;
+        let mut final_potential = b.final_potential.bind(py).readwrite();
+        let final_potential = final_potential.as_slice_mut().map_err(err)?;
         let (reward, term, trunc, terms, reason, success, episode, reset) = (
             reward.as_slice_mut().map_err(err)?,
             term.as_slice_mut().map_err(err)?,
@@ -85,6 +89,8 @@ impl TaskBatch {
             success[i] = o.success;
             episode[i * ne..(i + 1) * ne].copy_from_slice(&o.episode);
             reset[i] = o.reset;
+            potential[i] = o.potential;
+            final_potential[i] = o.final_potential;
         }
         Ok(())
     }
@@ -102,6 +108,8 @@ impl TaskBatch {
         d.set_item("episode", b.episode.bind(py))?;
         d.set_item("final_obs", b.final_obs.bind(py))?;
         d.set_item("reset", b.reset.bind(py))?;
+        d.set_item("potential", b.potential.bind(py))?;
+        d.set_item("final_potential", b.final_potential.bind(py))?;
         Ok(d)
     }
 }
@@ -139,7 +147,7 @@ impl TaskBatch {
         let batch = py
             .detach(|| -> wise_core::Result<CoreBatch> {
                 let cfg = TaskConfig::load(&task)?;
-                let model = Model::new(Arc::new(Craft::load(&craft)?), Environment::default(), method);
+                let model = Model::new(crate::crafts::load(&craft)?, Environment::default(), method);
                 CoreBatch::new(
                     model,
                     cfg,
@@ -162,6 +170,8 @@ impl TaskBatch {
             episode: PyArray2::<f64>::zeros(py, [n, EPISODE_NAMES.len()], false).unbind(),
             final_obs: PyArray2::<f32>::zeros(py, [n, OBS_DIM], false).unbind(),
             reset: PyArray1::<bool>::zeros(py, n, false).unbind(),
+            potential: PyArray1::<f64>::zeros(py, n, false).unbind(),
+            final_potential: PyArray1::<f64>::zeros(py, n, false).unbind(),
         };
         Ok(TaskBatch { batch, buffers })
     }

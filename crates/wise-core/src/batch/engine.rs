@@ -312,7 +312,15 @@ impl BatchEngine {
                 format!("expected {steps} × {n} rows, got {}", controls.len()),
             ));
         }
-        check_controls(controls, controls.len())?;
+        if let Some(i) = controls
+            .iter()
+            .position(|c| !(c.throttle.is_finite() && c.elevator.is_finite()))
+        {
+            return Err(WiseError::argument(
+                "controls",
+                format!("controls[{}, {}] is not finite", i / n, i % n),
+            ));
+        }
         let mut out = vec![StateVector::zeros(); (steps + 1) * n];
         let (model, dt, sub) = (&self.model, self.config.dt, self.config.substeps);
         // Work craft-major, then transpose into step-major output.
@@ -382,6 +390,18 @@ impl BatchEngine {
                     states.len(),
                     controls.len()
                 ),
+            ));
+        }
+        if let Some(i) = states.iter().position(|v| !v.is_finite()) {
+            return Err(WiseError::argument(
+                "state",
+                format!("row {} is not finite", i / STATE_DIM),
+            ));
+        }
+        if let Some(i) = controls.iter().position(|v| !v.is_finite()) {
+            return Err(WiseError::argument(
+                "controls",
+                format!("row {} is not finite", i / CONTROL_DIM),
             ));
         }
         let model = &self.model;

@@ -147,7 +147,7 @@ pub fn savitsky_with_buoyancy(inp: &PlaningInput, buoyant_lift: Option<f64>) -> 
         };
     }
     let tau11 = tau.powf(1.1);
-    let tau_dyn = (inp.trim_deg + inp.heave_angle_deg).clamp(0.0, TRIM_MAX_DEG);
+    let tau_dyn = (tau + inp.heave_angle_deg).clamp(0.0, TRIM_MAX_DEG);
     let q_b2 = 0.5 * inp.rho * speed * speed * b * b;
     let c_dyn = tau_dyn.powf(1.1) * 0.0120 * lambda.sqrt();
     let lambda25 = lambda * lambda * lambda.sqrt();

@@ -61,6 +61,10 @@ pub struct CraftOutput {
     pub final_obs: [f64; OBS_DIM],
     /// Whether this step reset the craft (NEXT_STEP's reset step, or SAME_STEP's end).
     pub reset: bool,
+    /// Φ of the observed state (0 at a terminal state); after a reset, Φ of the start.
+    pub potential: f64,
+    /// SAME_STEP: Φ of the last state of the episode that ended.
+    pub final_potential: f64,
 }
 
 impl Default for CraftOutput {
@@ -76,6 +80,8 @@ impl Default for CraftOutput {
             episode: [f64::NAN; EPISODE_NAMES.len()],
             final_obs: [0.0; OBS_DIM],
             reset: false,
+            potential: 0.0,
+            final_potential: 0.0,
         }
     }
 }
@@ -252,6 +258,7 @@ impl TaskBatch {
             *out = CraftOutput {
                 obs: observe(model, &slot.state, slot.episode.target_height, 0.0),
                 reset: true,
+                potential: slot.episode.potential,
                 ..CraftOutput::default()
             };
         }
@@ -284,6 +291,7 @@ impl TaskBatch {
                 *out = CraftOutput {
                     obs: observe(model, &slot.state, slot.episode.target_height, 0.0),
                     reset: true,
+                    potential: slot.episode.potential,
                     ..CraftOutput::default()
                 };
                 return;
@@ -312,6 +320,8 @@ impl TaskBatch {
                 },
                 final_obs: obs,
                 reset: false,
+                potential: ep.potential,
+                final_potential: ep.potential,
             };
             if done {
                 match mode {
@@ -321,6 +331,7 @@ impl TaskBatch {
                         slot.faulted = false;
                         out.obs = observe(model, &slot.state, ep.target_height, 0.0);
                         out.reset = true;
+                        out.potential = ep.potential;
                     }
                     AutoReset::Disabled => {}
                 }
@@ -357,7 +368,7 @@ impl std::fmt::Debug for TaskBatch {
 }
 
 /// Reasons as names, indexed by their code.
-pub const REASON_NAMES: [&str; 9] = [
+pub const REASON_NAMES: [&str; 10] = [
     "none",
     "success",
     "nose_dive",
@@ -367,6 +378,7 @@ pub const REASON_NAMES: [&str; 9] = [
     "left_ground_effect",
     "non_finite",
     "time_limit",
+    "water_contact",
 ];
 
-const _: () = assert!(Reason::TimeLimit as usize == REASON_NAMES.len() - 1);
+const _: () = assert!(Reason::WaterContact as usize == REASON_NAMES.len() - 1);

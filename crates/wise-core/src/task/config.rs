@@ -76,6 +76,8 @@ pub struct LimitConfig {
     pub impact_sink_rate_ms: f64,
     /// Leaving ground effect: wing height over span above this.
     pub max_wing_height_over_span: f64,
+    /// Longest continuous hull contact with the water in flight, s (after lift-off).
+    pub max_water_contact_s: f64,
 }
 
 /// Success.

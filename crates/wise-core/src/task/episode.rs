@@ -31,6 +31,8 @@ pub enum Reason {
     NonFinite = 7,
     /// The time limit (truncation, not termination).
     TimeLimit = 8,
+    /// The hull stayed in the water longer than the task allows (in flight).
+    WaterContact = 9,
 }
 
 /// Names of the reward terms, in the order of [`Episode::step`]'s `terms`.
@@ -86,6 +88,7 @@ pub struct Episode {
     effort: f64,
     samples: u32,
     touched_water: bool,
+    contact_time: f64,
 }
 
 impl Episode {
@@ -106,6 +109,7 @@ impl Episode {
             effort: 0.0,
             samples: 0,
             touched_water: false,
+            contact_time: 0.0,
         }
     }
 
@@ -148,6 +152,7 @@ impl Episode {
         self.effort = 0.0;
         self.samples = 0;
         self.touched_water = false;
+        self.contact_time = 0.0;
         self.potential = self.potential_of(model, cfg, &s);
         if cfg.kind == TaskKind::GroundEffect {
             // The GE task starts in flight; the first action is measured from level controls.
@@ -198,6 +203,11 @@ impl Episode {
             TaskKind::Takeoff => self.liftoff.is_some(),
             TaskKind::GroundEffect => true,
         };
+        self.contact_time = if in_water && flying {
+            self.contact_time + dt
+        } else {
+            0.0
+        };
         let reason = if faulted {
             Reason::NonFinite
         } else if theta.abs() > lim.max_pitch_deg.to_radians() {
@@ -210,6 +220,8 @@ impl Episode {
             Reason::WaterImpact
         } else if wing_over_span > lim.max_wing_height_over_span {
             Reason::LeftGroundEffect
+        } else if self.contact_time > lim.max_water_contact_s {
+            Reason::WaterContact
         } else {
             Reason::None
         };

@@ -1,0 +1,122 @@
+"""The engine's RK4 against an independent adaptive integrator of its own right-hand side.
+
+``Simulator.derivatives`` is integrated by SciPy's DOP853 (rtol = atol = 1e-10) over the scripted
+take-off, restarted at each 0.05 s control step with that step's commands held, as the README's
+step study does with its own Dormand-Prince 5(4). The engine's trajectory (``takeoff`` history,
+shown elsewhere to be bitwise the ``Simulator``'s) must agree with it within the error that study
+reports for the default dt = 0.025 s (at most ~7e-5 m in x and h): here |error| <= 1e-3 m in x
+and h, over the first 10 s, over the whole planing take-off, and over the hydrostatic one up to
+lift-off; the error must also shrink as the step does (RK4 converges to the reference).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import wise_gym
+
+X, H, U, W, THETA, Q = range(6)
+CONTROL_DT = 0.05
+TOLERANCE_M = 1e-3
+
+
+def held(sim: wise_gym.Simulator, command: np.ndarray) -> Callable[[float, np.ndarray], np.ndarray]:
+    """The right-hand side for solve_ivp (vectorized: y is (8, k)) with ``command`` held."""
+
+    def rhs(_t: float, y: np.ndarray) -> np.ndarray:
+        states = np.ascontiguousarray(y.T)
+        controls = np.ascontiguousarray(np.broadcast_to(command, (states.shape[0], 2)))
+        return sim.derivatives(states, controls).T
+
+    return rhs
+
+
+def reference(sim: wise_gym.Simulator, start: np.ndarray, commands: np.ndarray) -> np.ndarray:
+    """DOP853 over each control step in turn: the states at the control instants, (C + 1, 8)."""
+    out = [np.array(start, dtype=np.float64)]
+    for command in commands:
+        sol = solve_ivp(
+            held(sim, command),
+            (0.0, CONTROL_DT),
+            out[-1],
+            method="DOP853",
+            rtol=1e-10,
+            atol=1e-10,
+            vectorized=True,
+        )
+        assert sol.success, sol.message
+        out.append(sol.y[:, -1].copy())
+    return np.array(out)
+
+
+@pytest.fixture(scope="module")
+def planing_reference(takeoff_run, make_sim) -> np.ndarray:
+    run = takeoff_run("planing")
+    return reference(make_sim(hydro="planing"), run["states"][0], run["commands"])
+
+
+def errors_at_control_steps(run: dict, ref: np.ndarray, substeps: int = 2) -> np.ndarray:
+    states = run["states"][::substeps][: ref.shape[0]]
+    assert states.shape == ref.shape
+    return np.abs(states - ref)
+
+
+def test_the_reference_integrates_the_same_right_hand_side(takeoff_run, make_sim) -> None:
+    # One RK4 control step from the start, by hand from ``derivatives``, is the engine's step.
+    run = takeoff_run("planing")
+    sim = make_sim(hydro="planing")
+    f = held(sim, run["commands"][0])
+    y, dt = run["states"][0].copy(), 0.025
+    for _ in range(2):
+        k1 = f(0, y[:, None])[:, 0]
+        k2 = f(0, (y + dt / 2 * k1)[:, None])[:, 0]
+        k3 = f(0, (y + dt / 2 * k2)[:, None])[:, 0]
+        k4 = f(0, (y + dt * k3)[:, None])[:, 0]
+        y = y + dt / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    np.testing.assert_allclose(y, run["states"][2], rtol=1e-13, atol=1e-15)
+
+
+def test_planing_first_ten_seconds_agree_with_the_reference(takeoff_run, planing_reference) -> None:
+    err = errors_at_control_steps(takeoff_run("planing"), planing_reference)[: 200 + 1]  # 200 control steps
+    assert err[-1, X] <= TOLERANCE_M and err[-1, H] <= TOLERANCE_M
+    assert err[:, X].max() <= TOLERANCE_M and err[:, H].max() <= TOLERANCE_M
+    # Velocities and attitude agree as well (m/s, rad, rad/s).
+    assert err[:, [U, W, THETA, Q]].max() <= TOLERANCE_M
+    # A real comparison: RK4 at dt = 0.025 s is not the reference (measured: 6e-6 m in x at 10 s).
+    assert err[-1, X] > 1e-8
+
+
+def test_whole_planing_takeoff_agrees_with_the_reference(takeoff_run, planing_reference) -> None:
+    run = takeoff_run("planing")
+    err = errors_at_control_steps(run, planing_reference)
+    assert err.shape[0] == 601
+    assert err[:, X].max() <= TOLERANCE_M and err[:, H].max() <= TOLERANCE_M  # measured: 7e-5, 1.4e-6
+    # The reference lifts off too, at the same instant within a control step.
+    lifted = planing_reference[:, H] >= 1.0
+    assert lifted.any()
+    t_ref = CONTROL_DT * np.argmax(lifted)
+    assert abs(t_ref - run["liftoff_time_s"]) <= CONTROL_DT
+
+
+def test_rk4_converges_to_the_reference_as_the_step_shrinks(takeoff_run, planing_reference) -> None:
+    err = {}
+    for substeps in (1, 2, 4):
+        run = takeoff_run("planing", substeps)
+        err[substeps] = errors_at_control_steps(run, planing_reference, substeps)[:, X].max()
+    # Measured over the take-off: 2.4e-4 m (dt = 0.05 s), 6.9e-5 m (0.025 s), 4.3e-6 m (0.0125 s).
+    assert err[1] > err[2] > err[4]
+    assert err[4] <= err[2] / 4
+    assert err[1] <= TOLERANCE_M
+
+
+def test_hydrostatic_takeoff_agrees_with_the_reference_up_to_liftoff(takeoff_run, make_sim) -> None:
+    run = takeoff_run("hydrostatic")
+    steps = int(np.ceil(run["liftoff_time_s"] / CONTROL_DT))
+    ref = reference(make_sim(hydro="hydrostatic"), run["states"][0], run["commands"][:steps])
+    err = errors_at_control_steps(run, ref)
+    assert ref[-1, H] >= 1.0 > ref[-2, H]  # the reference lifts off in the same control step
+    assert err[:, X].max() <= TOLERANCE_M and err[:, H].max() <= TOLERANCE_M  # measured: 2e-6, 7e-5
