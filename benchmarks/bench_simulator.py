@@ -21,6 +21,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+
 import wise_gym
 
 BLOCK_STEPS = 20
