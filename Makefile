@@ -4,7 +4,7 @@ PY     := $(VENV)/bin/python
 CARGO  ?= cargo
 TAKEOFF := target/release/examples/takeoff
 
-.PHONY: demo test venv build lint rust-test py-test study clean
+.PHONY: demo test venv build lint rust-test py-test study train scores clean
 
 $(VENV)/.stamp: requirements-dev.txt
 	python3 -m venv $(VENV)
@@ -22,11 +22,16 @@ build: venv
 demo: build
 	$(PY) scripts/compare_takeoff.py --binary $(TAKEOFF)
 	$(PY) -m wise_gym takeoff --hydro planing
+	$(PY) -m wise_gym.benchmark --no-progress --episodes 32 --task WiSE-GroundEffect-v0 \
+		--controller pid --controller models/WiSE-GroundEffect-v0/model.zip
+	$(PY) -m wise_gym.benchmark --no-progress --episodes 32 --task WiSE-TakeOff-v0 \
+		--controller openloop --controller pid
 
 lint: venv
 	$(CARGO) fmt --all --check
 	$(CARGO) clippy --workspace --all-targets -- -D warnings
-	$(PY) -m ruff check scripts tests python benchmarks
+	$(PY) -m ruff check scripts tests python benchmarks training
+	$(PY) -m ruff format --check scripts tests python benchmarks training
 
 rust-test:
 	$(CARGO) test --workspace --exclude wise-py
@@ -36,6 +41,17 @@ py-test: build
 
 ## test: lint, every Rust test, every Python test
 test: lint rust-test py-test
+
+## train: the shipped policies (see the README for wall times)
+train: build
+	$(PY) training/train.py --task WiSE-GroundEffect-v0 --algo ppo --config training/configs/ppo.yml \
+		--out models/WiSE-GroundEffect-v0
+	$(PY) training/train.py --task WiSE-TakeOff-v0 --algo ppo --config training/configs/ppo.yml \
+		--out models/WiSE-TakeOff-v0
+
+## scores: the README's harness table (256 episodes, seeds 10000+)
+scores: build
+	$(PY) scripts/score_table.py --episodes 256 --markdown benchmarks/scores.md
 
 ## study: the step-size convergence study quoted in the README
 study:

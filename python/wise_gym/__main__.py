@@ -1,10 +1,12 @@
-"""Command line: ``python -m wise_gym takeoff --hydro planing [--craft NAME] [--json]``."""
+"""Command line: ``python -m wise_gym takeoff --hydro planing [--craft NAME] [--json]`` and
+``python -m wise_gym plot {takeoff,hydrostatics,frames,readme} [--hydro planing] [--out DIR]``."""
 
 from __future__ import annotations
 
 import argparse
 import json
 import sys
+from pathlib import Path
 
 from . import takeoff
 from .errors import WiseError
@@ -35,6 +37,28 @@ def _takeoff(args: argparse.Namespace) -> int:
     return 0
 
 
+def _plot(args: argparse.Namespace) -> int:
+    try:
+        from . import plots
+    except ImportError as e:  # matplotlib (and pygame for the frames) are optional
+        print(f"error: plotting needs matplotlib: {e}", file=sys.stderr)
+        return 2
+    out = args.out
+    if args.what == "takeoff":
+        paths = plots.write_takeoff(out, hydro=args.hydro, craft=args.craft, dpi=args.dpi)
+    elif args.what == "hydrostatics":
+        paths = plots.write_hydrostatics(out, craft=args.craft, dpi=args.dpi)
+    elif args.what == "frames":
+        image, _ = plots.takeoff_frames(hydro=args.hydro, craft=args.craft)
+        Path(out).mkdir(parents=True, exist_ok=True)
+        paths = [plots.save_image(image, Path(out) / f"takeoff_frames_{args.hydro}.png")]
+    else:
+        paths = plots.write_readme_figures(out, craft=args.craft)
+    for path in paths:
+        print(path)
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m wise_gym", description="wise_gym command line")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -44,6 +68,18 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--substeps", type=int, default=2, help="RK4 substeps per 20 Hz control step")
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.set_defaults(func=_takeoff)
+    p = sub.add_parser("plot", help="the paper's figures as PNG files (needs matplotlib; frames: pygame)")
+    p.add_argument(
+        "what",
+        choices=["takeoff", "hydrostatics", "frames", "readme"],
+        help="takeoff: time histories (Figs. 18-30), R/W against C_v and the hydrostatics (Figs. 5-7); "
+        "hydrostatics: Figs. 5-7; frames: rendered take-off frames; readme: the README's pictures",
+    )
+    p.add_argument("--hydro", choices=["hydrostatic", "planing"], default="planing")
+    p.add_argument("--craft", default="wise18", help="preset name or path to a craft .toml")
+    p.add_argument("--out", default="figures", help="directory for the PNG files (created)")
+    p.add_argument("--dpi", type=int, default=100)
+    p.set_defaults(func=_plot)
     args = parser.parse_args(argv)
     try:
         return args.func(args)

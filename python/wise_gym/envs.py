@@ -17,10 +17,13 @@ from gymnasium.vector.utils import batch_space
 
 from ._core import TaskBatch
 
-__all__ = ["TASKS", "WiseEnv", "WiseVectorEnv", "observation_space", "action_space"]
+__all__ = ["TASKS", "RENDER_MODES", "WiseEnv", "WiseVectorEnv", "observation_space", "action_space"]
 
 #: Task ids and the task file each one runs.
 TASKS = {"WiSE-TakeOff-v0": "takeoff", "WiSE-GroundEffect-v0": "ground_effect"}
+
+#: Render modes of both environments (``wise_gym.rendering``, pygame).
+RENDER_MODES = ("human", "rgb_array")
 
 #: Observations are clipped to this magnitude by the core.
 OBS_BOUND = 10.0
@@ -44,6 +47,48 @@ def action_space() -> spaces.Box:
 
 def _entropy_seeds(rng: np.random.Generator, n: int) -> np.ndarray:
     return rng.integers(0, 2**63 - 1, size=n, dtype=np.uint64)
+
+
+def _check_render_mode(render_mode: str | None) -> None:
+    if render_mode is not None and render_mode not in RENDER_MODES:
+        raise ValueError(f"render_mode: {render_mode!r} is not one of {list(RENDER_MODES)}")
+
+
+class _View:
+    """The renderer of one craft of a task batch (created only when a render mode is set)."""
+
+    def __init__(self, batch: TaskBatch, craft: str, hydro: str, render_mode: str, title: str) -> None:
+        from .rendering import Renderer  # pygame is needed only when rendering
+
+        names = list(batch.obs_names)
+        scales = batch.obs_scales
+        self._time = names.index("time_fraction")
+        self._time_scale = float(scales[self._time]) * float(batch.time_limit)
+        self._target = names.index("target_height")
+        self._target_scale = float(scales[self._target])
+        self.renderer = Renderer(
+            craft,
+            render_mode=render_mode,
+            fps=round(1.0 / batch.control_dt),
+            control_dt=batch.control_dt,
+            title=title,
+            hydro=hydro,
+        )
+
+    def reset(self, state: np.ndarray, obs: np.ndarray) -> None:
+        self.renderer.reset(
+            state,
+            t=float(obs[self._time]) * self._time_scale,
+            target_height=float(obs[self._target]) * self._target_scale,
+        )
+
+    def record(self, state: np.ndarray, obs: np.ndarray, reward: float) -> None:
+        self.renderer.record(
+            state,
+            reward=reward,
+            t=float(obs[self._time]) * self._time_scale,
+            target_height=float(obs[self._target]) * self._target_scale,
+        )
 
 
 def _mode(value: AutoresetMode | str) -> AutoresetMode:
@@ -87,10 +132,12 @@ class WiseEnv(gym.Env):
         dt: physics step, s (default 0.025, from the step study).
         substeps: physics steps per control step (default 2: 20 Hz control).
         num_threads: threads of the engine's pool (irrelevant for one craft; default 1).
-        render_mode: only ``None`` for now.
+        render_mode: ``None`` (default: nothing is drawn, no per-step cost), ``"rgb_array"``
+            (``render()`` returns the side view as an (400, 600, 3) uint8 array) or ``"human"``
+            (a pygame window, drawn at every step and reset at the control rate).
     """
 
-    metadata: dict[str, Any] = {"render_modes": [], "render_fps": 20}
+    metadata: dict[str, Any] = {"render_modes": list(RENDER_MODES), "render_fps": 20}
 
     def __init__(
         self,
@@ -102,8 +149,7 @@ class WiseEnv(gym.Env):
         num_threads: int | None = 1,
         render_mode: str | None = None,
     ) -> None:
-        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
-            raise ValueError(f"render_mode: {render_mode!r} is not one of {self.metadata['render_modes']}")
+        _check_render_mode(render_mode)
         self._config = _Config(task, craft, hydro, dt, substeps, num_threads)
         self.render_mode = render_mode
         self._batch = TaskBatch(
@@ -118,8 +164,15 @@ class WiseEnv(gym.Env):
         )
         self.observation_space = observation_space(len(self._batch.obs_names))
         self.action_space = action_space()
-        self.metadata = {**self.metadata, "render_fps": round(1.0 / self._batch.control_dt)}
+        self.metadata = {
+            **self.metadata,
+            "render_modes": list(RENDER_MODES),  # wrappers append to it: one list per instance
+            "render_fps": round(1.0 / self._batch.control_dt),
+        }
         self._seeded = False
+        self._view: _View | None = None
+        if render_mode is not None:
+            self._view = _View(self._batch, craft, hydro, render_mode, f"wise-gym: {task} ({hydro})")
 
     # -- Gymnasium API ---------------------------------------------------------------------------
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None):
@@ -132,6 +185,10 @@ class WiseEnv(gym.Env):
             seeds = None
         self._seeded = True
         out = self._batch.reset(seeds=seeds)
+        if self._view is not None:
+            self._view.reset(self._batch.states()[0], out["obs"][0])
+            if self.render_mode == "human":
+                self.render()
         return out["obs"][0].copy(), {"potential": float(out["potential"][0])}
 
     def step(self, action):
@@ -140,7 +197,28 @@ class WiseEnv(gym.Env):
         terminated = bool(out["terminated"][0])
         truncated = bool(out["truncated"][0])
         info = _single_info(self._batch, out, 0, terminated or truncated)
+        if self._view is not None:
+            self._view.record(self._batch.states()[0], out["obs"][0], float(out["reward"][0]))
+            if self.render_mode == "human":
+                self.render()
         return out["obs"][0].copy(), float(out["reward"][0]), terminated, truncated, info
+
+    def render(self) -> np.ndarray | None:
+        """The side view of the craft: an (H, W, 3) uint8 array (``"rgb_array"``), or ``None``
+        (``"human"``: shown in the window)."""
+        if self._view is None:
+            gym.logger.warn(
+                "You are calling render method without specifying any render mode. "
+                "You can specify the render_mode at initialization, "
+                f"e.g. WiseEnv(render_mode={RENDER_MODES[1]!r})"
+            )
+            return None
+        return self._view.renderer.render()
+
+    def close(self) -> None:
+        if self._view is not None:
+            self._view.renderer.close()
+        super().close()
 
     # -- extras ----------------------------------------------------------------------------------
     @property
@@ -179,9 +257,16 @@ class WiseVectorEnv(gym.vector.VectorEnv):
         num_threads: threads of the engine's own pool (``None``: all cores).
         autoreset_mode: ``AutoresetMode.NEXT_STEP`` (default), ``SAME_STEP`` or ``DISABLED``
             (then reset ended craft with ``reset(options={"reset_mask": mask})``).
+        render_mode: ``None`` (default), ``"rgb_array"`` or ``"human"``, as for :class:`WiseEnv`,
+            for the one craft ``render_craft``: ``render()`` returns its frame (not a tuple of all).
+        render_craft: index of the craft that is drawn (default 0).
     """
 
-    metadata: dict[str, Any] = {"render_modes": [], "autoreset_mode": AutoresetMode.NEXT_STEP}
+    metadata: dict[str, Any] = {
+        "render_modes": list(RENDER_MODES),
+        "render_fps": 20,
+        "autoreset_mode": AutoresetMode.NEXT_STEP,
+    }
 
     def __init__(
         self,
@@ -194,10 +279,12 @@ class WiseVectorEnv(gym.vector.VectorEnv):
         num_threads: int | None = None,
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         render_mode: str | None = None,
+        render_craft: int = 0,
     ) -> None:
         mode = _mode(autoreset_mode)
-        if render_mode is not None:
-            raise ValueError(f"render_mode: {render_mode!r} is not supported yet")
+        _check_render_mode(render_mode)
+        if not isinstance(render_craft, (int, np.integer)) or not 0 <= render_craft < num_envs:
+            raise ValueError(f"render_craft: {render_craft!r} is not a craft index in [0, {num_envs})")
         self._config = _Config(task, craft, hydro, dt, substeps, num_threads)
         self._batch = TaskBatch(
             task=task,
@@ -212,7 +299,13 @@ class WiseVectorEnv(gym.vector.VectorEnv):
         self.num_envs = num_envs
         self.render_mode = render_mode
         self.autoreset_mode = mode
-        self.metadata = {**self.metadata, "autoreset_mode": mode}
+        self.render_craft = int(render_craft)
+        self.metadata = {
+            **self.metadata,
+            "autoreset_mode": mode,
+            "render_modes": list(RENDER_MODES),
+            "render_fps": round(1.0 / self._batch.control_dt),
+        }
         self.single_observation_space = observation_space(len(self._batch.obs_names))
         self.single_action_space = action_space()
         self.observation_space = batch_space(self.single_observation_space, num_envs)
@@ -220,6 +313,10 @@ class WiseVectorEnv(gym.vector.VectorEnv):
         self._seeded = False
         self._term_keys = [f"reward_{n}" for n in self._batch.term_names]
         self._ep_keys = [f"ep_{n}" for n in self._batch.episode_names]
+        self._view: _View | None = None
+        if render_mode is not None:
+            title = f"wise-gym: {task} ({hydro}), craft {self.render_craft} of {num_envs}"
+            self._view = _View(self._batch, craft, hydro, render_mode, title)
 
     @property
     def num_threads(self) -> int:
@@ -258,6 +355,11 @@ class WiseVectorEnv(gym.vector.VectorEnv):
             out = self._batch.reset(seeds=seeds, mask=mask)
         obs = out["obs"].copy()
         reset = out["reset"].copy() if mask is None else mask.copy()
+        if self._view is not None and (mask is None or mask[self.render_craft]):
+            i = self.render_craft
+            self._view.reset(self._batch.states()[i], obs[i])
+            if self.render_mode == "human":
+                self.render()
         return obs, {"potential": np.where(reset, out["potential"], 0.0), "_potential": reset}
 
     def step(self, actions):
@@ -267,7 +369,27 @@ class WiseVectorEnv(gym.vector.VectorEnv):
         terminated = out["terminated"].copy()
         truncated = out["truncated"].copy()
         infos = self._infos(out, terminated | truncated)
+        if self._view is not None:
+            i = self.render_craft
+            if out["reset"][i]:
+                self._view.reset(self._batch.states()[i], obs[i])
+            else:
+                self._view.record(self._batch.states()[i], obs[i], float(rewards[i]))
+            if self.render_mode == "human":
+                self.render()
         return obs, rewards, terminated, truncated, infos
+
+    def render(self) -> np.ndarray | None:
+        """The side view of craft ``render_craft``: an (H, W, 3) uint8 array (``"rgb_array"``), or
+        ``None`` (``"human"``: shown in the window)."""
+        if self._view is None:
+            gym.logger.warn(
+                "You are calling render method without specifying any render mode. "
+                "You can specify the render_mode at initialization, "
+                f"e.g. WiseVectorEnv(render_mode={RENDER_MODES[1]!r}, render_craft=0)"
+            )
+            return None
+        return self._view.renderer.render()
 
     def _infos(self, out: dict[str, np.ndarray], done: np.ndarray) -> dict[str, Any]:
         """Infos as Gymnasium's ``SyncVectorEnv`` of :class:`WiseEnv` would build them."""
@@ -322,6 +444,9 @@ class WiseVectorEnv(gym.vector.VectorEnv):
         return infos
 
     def close(self, **kwargs: Any) -> None:
+        if self._view is not None:
+            self._view.renderer.close()
+            self._view = None
         self._batch = None  # type: ignore[assignment]
 
     def __getstate__(self) -> dict[str, Any]:
@@ -329,7 +454,15 @@ class WiseVectorEnv(gym.vector.VectorEnv):
             "num_envs": self.num_envs,
             "kwargs": self._config.kwargs,
             "autoreset_mode": self.autoreset_mode,
+            "render_mode": self.render_mode,
+            "render_craft": self.render_craft,
         }
 
     def __setstate__(self, state: dict[str, Any]) -> None:
-        self.__init__(num_envs=state["num_envs"], **state["kwargs"], autoreset_mode=state["autoreset_mode"])
+        self.__init__(
+            num_envs=state["num_envs"],
+            **state["kwargs"],
+            autoreset_mode=state["autoreset_mode"],
+            render_mode=state.get("render_mode"),
+            render_craft=state.get("render_craft", 0),
+        )

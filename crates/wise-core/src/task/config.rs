@@ -60,6 +60,9 @@ pub struct TargetConfig {
     pub height_range_m: [f64; 2],
     /// Target ground speed, m/s.
     pub speed_ms: f64,
+    /// Ground effect: the target lies within this distance of the start height, m (and inside
+    /// `height_range_m`).
+    pub max_offset_m: f64,
 }
 
 /// Failure limits (an episode terminates when one is crossed).
@@ -162,6 +165,7 @@ impl TaskConfig {
         check_range(&mut e, "start.height_range_m", s.height_range_m, 0.0, 50.0);
         check_range(&mut e, "target.height_range_m", self.target.height_range_m, 0.0, 50.0);
         check(&mut e, "target.speed_ms", self.target.speed_ms, 0.0, 200.0);
+        check(&mut e, "target.max_offset_m", self.target.max_offset_m, 0.0, 50.0);
         let l = &self.limits;
         check(&mut e, "limits.max_pitch_deg", l.max_pitch_deg, 1.0, 90.0);
         check(&mut e, "limits.nose_dive_pitch_deg", l.nose_dive_pitch_deg, 0.0, 90.0);

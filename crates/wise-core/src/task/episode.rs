@@ -133,7 +133,9 @@ impl Episode {
             TaskKind::GroundEffect => {
                 let v = uni(sc.speed_range_ms[0], sc.speed_range_ms[1]);
                 let h = uni(sc.height_range_m[0], sc.height_range_m[1]);
-                self.target_height = uni(tr[0], tr[1]);
+                let d = cfg.target.max_offset_m;
+                let (lo, hi) = ((h - d).max(tr[0]), (h + d).min(tr[1]));
+                self.target_height = if lo <= hi { uni(lo, hi) } else { uni(tr[0], tr[1]) };
                 let mut s = crate::trim::trim(model, v, h).map(|p| p.state).unwrap_or(*fallback);
                 s[H] += dh;
                 s[THETA] += dth;

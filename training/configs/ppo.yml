@@ -1,0 +1,41 @@
+# PPO hyperparameters per task, in RL Zoo form.
+WiSE-GroundEffect-v0:
+  n_envs: 256
+  n_timesteps: !!float 3e6
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 64
+  batch_size: 4096
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  max_grad_norm: 0.5
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
+  eval_every: !!float 5e5
+
+WiSE-TakeOff-v0:
+  n_envs: 256
+  n_timesteps: !!float 4e6
+  # The take-off is a long exploration problem (30 s of full throttle before lift-off):
+  # start from behaviour cloning of the PID baseline, then improve on it with PPO.
+  pretrain:
+    controller: pid
+    steps: !!float 1.2e6
+    epochs: 10
+    learning_rate: !!float 1e-3
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 128
+  batch_size: 8192
+  n_epochs: 5
+  gamma: 0.999        # the task's shaping discount: a 60 s episode at 20 Hz
+  gae_lambda: 0.98
+  learning_rate: !!float 1e-4
+  clip_range: 0.1
+  ent_coef: 0.0
+  max_grad_norm: 0.5
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
+  eval_every: !!float 1e6

@@ -1,0 +1,228 @@
+"""Train a throttle/elevator policy with stable-baselines3 on the Rust batch engine.
+
+    python training/train.py --task WiSE-GroundEffect-v0 --algo ppo --config training/configs/ppo.yml
+        [--out models/ground_effect] [--timesteps N] [--seed 0] [--eval-episodes 64] [--no-progress]
+
+The config is a YAML file in the form RL Zoo users know: one section per task id, with ``n_envs``,
+``n_timesteps``, ``policy``, ``normalize`` (VecNormalize), ``policy_kwargs`` (a Python dict literal)
+and the algorithm's keyword arguments. The run writes TensorBoard logs, checkpoints, a periodic
+evaluation through the benchmark harness (seeds 5000+, apart from the README's suite at 10 000+),
+and finally ``model.zip`` with ``vecnormalize.pkl`` beside it and ``training.json`` (the command,
+the wall time and the last evaluation).
+"""
+
+from __future__ import annotations
+
+import argparse
+import ast
+import json
+import shlex
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import torch
+import yaml
+from stable_baselines3 import PPO, SAC
+from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
+from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
+
+from wise_gym.benchmark import evaluate
+from wise_gym.sb3 import WiseVecEnv
+
+ALGOS = {"ppo": PPO, "sac": SAC}
+TRAINING_EVAL_SEED = 5_000
+
+
+class HarnessEval(BaseCallback):
+    """Every ``every`` steps, score the current policy with the benchmark harness."""
+
+    def __init__(self, task: str, every: int, episodes: int, normalizer: VecNormalize | None) -> None:
+        super().__init__()
+        self.task, self.every, self.episodes, self.normalizer = task, every, episodes, normalizer
+        self.last_eval = 0
+        self.history: list[dict] = []
+
+    def policy(self, obs: np.ndarray) -> np.ndarray:
+        if self.normalizer is not None:
+            obs = self.normalizer.normalize_obs(obs)
+        return self.model.predict(obs, deterministic=True)[0]
+
+    def score(self) -> dict:
+        s = evaluate(self.task, self.policy, self.episodes, TRAINING_EVAL_SEED, name="training").row()
+        s["timesteps"] = int(self.num_timesteps)
+        self.history.append(s)
+        if getattr(self.model, "_logger", None) is not None:  # set once learning has started
+            for key in ("success_rate", "crash_rate", "height_rmse_m", "mean_return", "water_contact_rate"):
+                self.logger.record(f"harness/{key}", s[key])
+        return s
+
+    def _on_step(self) -> bool:
+        if self.num_timesteps - self.last_eval >= self.every:
+            self.last_eval = self.num_timesteps
+            s = self.score()
+            print(
+                f"[{s['timesteps']:>9}] success {s['success_rate']:.1%} crash {s['crash_rate']:.1%} "
+                f"rmse {s['height_rmse_m']:.3f} return {s['mean_return']:.1f}",
+                flush=True,
+            )
+        return True
+
+
+def pretrain_from_controller(
+    model, env: VecNormalize | None, task: str, controller: str, steps: int, epochs: int, lr: float
+) -> dict:
+    """Behaviour cloning: roll out a baseline controller in the training env (which fits the
+    normaliser), then regress the policy's mean action on the controller's actions."""
+    from wise_gym.benchmark import load_policy
+
+    venv = model.get_env()
+    n = venv.num_envs
+    ctl = load_policy(controller, task, n)
+    if hasattr(ctl, "reset"):
+        ctl.reset(None)
+    venv.reset()
+    raw = env.get_original_obs() if env is not None else venv.reset()
+    xs, ys = [], []
+    for _ in range(max(steps // n, 1)):
+        act = np.asarray(ctl(raw), dtype=np.float32)
+        xs.append(raw.copy())
+        ys.append(act)
+        obs, _, done, _ = venv.step(act)
+        raw = env.get_original_obs() if env is not None else obs
+        if done.any() and hasattr(ctl, "reset"):
+            ctl.reset(done)
+    x = np.concatenate(xs)
+    if env is not None:
+        x = env.normalize_obs(x)
+    y = np.concatenate(ys)
+    policy = model.policy
+    opt = torch.optim.Adam(policy.parameters(), lr=lr)
+    xt = torch.as_tensor(x, dtype=torch.float32)
+    yt = torch.as_tensor(y, dtype=torch.float32)
+    losses = []
+    for _ in range(epochs):
+        perm = torch.randperm(len(xt))
+        for i in range(0, len(xt), 4096):
+            idx = perm[i : i + 4096]
+            mean = policy.get_distribution(xt[idx]).distribution.mean
+            loss = torch.nn.functional.mse_loss(mean, yt[idx])
+            opt.zero_grad()
+            loss.backward()
+            opt.step()
+        losses.append(loss.item())
+    return {"controller": controller, "samples": int(len(xt)), "epochs": epochs, "final_mse": losses[-1]}
+
+
+def load_config(path: Path, task: str) -> dict:
+    with path.open() as f:
+        cfg = yaml.safe_load(f)
+    if task not in cfg:
+        raise SystemExit(f"--config: {path} has no section for {task} (it has {sorted(cfg)})")
+    hp = dict(cfg[task])
+    if isinstance(hp.get("policy_kwargs"), str):
+        hp["policy_kwargs"] = parse_kwargs(hp["policy_kwargs"])
+    return hp
+
+
+def parse_kwargs(text: str) -> dict:
+    """``dict(a=1, b=[2, 3])`` (RL Zoo's form) or a dict literal, with literal values only."""
+    node = ast.parse(text, mode="eval").body
+    if (
+        isinstance(node, ast.Call)
+        and isinstance(node.func, ast.Name)
+        and node.func.id == "dict"
+        and not node.args
+    ):
+        return {kw.arg: ast.literal_eval(kw.value) for kw in node.keywords}
+    value = ast.literal_eval(node)
+    if not isinstance(value, dict):
+        raise SystemExit(f"policy_kwargs: expected dict(...) or a dict literal, got {text!r}")
+    return value
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--task", required=True)
+    p.add_argument("--algo", choices=sorted(ALGOS), default="ppo")
+    p.add_argument("--config", type=Path, required=True)
+    p.add_argument("--out", type=Path, default=None, help="output folder (default models/<task>)")
+    p.add_argument("--timesteps", type=float, default=None, help="override n_timesteps")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--eval-every", type=float, default=None, help="timesteps between evaluations")
+    p.add_argument("--eval-episodes", type=int, default=64)
+    p.add_argument("--threads", type=int, default=2, help="torch and engine threads")
+    p.add_argument("--no-progress", action="store_true")
+    args = p.parse_args(argv)
+
+    hp = load_config(args.config, args.task)
+    n_envs = int(hp.pop("n_envs", 16))
+    total = int(args.timesteps if args.timesteps is not None else float(hp.pop("n_timesteps")))
+    hp.pop("n_timesteps", None)
+    policy = hp.pop("policy", "MlpPolicy")
+    normalize = hp.pop("normalize", True)
+    eval_every = int(args.eval_every or hp.pop("eval_every", max(total // 10, 1)))
+    hp.pop("eval_every", None)
+    pretrain = hp.pop("pretrain", None)
+    out = args.out or Path("models") / args.task
+    out.mkdir(parents=True, exist_ok=True)
+    torch.set_num_threads(args.threads)
+
+    env = VecMonitor(WiseVecEnv(args.task, num_envs=n_envs, num_threads=args.threads))
+    norm = None
+    if normalize:
+        env = norm = VecNormalize(env, norm_obs=True, norm_reward=True, gamma=hp.get("gamma", 0.99))
+    env.seed(args.seed)
+    model = ALGOS[args.algo](
+        policy, env, seed=args.seed, device="cpu", tensorboard_log=str(out / "tb"), verbose=0, **hp
+    )
+    harness = HarnessEval(args.task, eval_every, args.eval_episodes, norm)
+    checkpoints = CheckpointCallback(
+        save_freq=max(eval_every // n_envs, 1),
+        save_path=str(out / "checkpoints"),
+        save_vecnormalize=normalize,
+    )
+    start = time.perf_counter()
+    pretrained = None
+    if pretrain is not None:
+        pretrained = pretrain_from_controller(
+            model,
+            norm,
+            args.task,
+            pretrain["controller"],
+            int(float(pretrain.get("steps", 1e6))),
+            int(pretrain.get("epochs", 10)),
+            float(pretrain.get("learning_rate", 1e-3)),
+        )
+        harness.init_callback(model)
+        s = harness.score()
+        print(f"behaviour cloning: {pretrained}; success {s['success_rate']:.1%}", flush=True)
+    model.learn(total, callback=CallbackList([harness, checkpoints]), progress_bar=not args.no_progress)
+    wall = time.perf_counter() - start
+    model.save(out / "model.zip")
+    if norm is not None:
+        norm.save(str(out / "vecnormalize.pkl"))
+    final = harness.score()
+    summary = {
+        "command": " ".join(
+            shlex.quote(a)
+            for a in [sys.executable.split("/")[-1], "training/train.py", *(argv or sys.argv[1:])]
+        ),
+        "task": args.task,
+        "algo": args.algo,
+        "timesteps": total,
+        "wall_time_s": round(wall, 1),
+        "config": str(args.config),
+        "hyperparameters": {k: repr(v) for k, v in hp.items()},
+        "pretraining": pretrained,
+        "final_training_eval": final,
+        "history": harness.history,
+    }
+    (out / "training.json").write_text(json.dumps(summary, indent=2) + "\n")
+    print(f"saved {out / 'model.zip'} after {wall:.0f} s")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
