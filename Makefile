@@ -25,7 +25,7 @@ demo: build
 	$(PY) -m wise_gym.benchmark --no-progress --episodes 32 --task WiSE-GroundEffect-v0 \
 		--controller pid --controller models/WiSE-GroundEffect-v0/model.zip
 	$(PY) -m wise_gym.benchmark --no-progress --episodes 32 --task WiSE-TakeOff-v0 \
-		--controller openloop --controller pid
+		--controller pid --controller models/WiSE-TakeOff-v0/model.zip
 
 lint: venv
 	$(CARGO) fmt --all --check

@@ -89,14 +89,21 @@ def test_harness_accepts_any_callable() -> None:
         evaluate("ground_effect", "pid", episodes=0)
 
 
-def test_shipped_model_loads_and_scores() -> None:
+def test_shipped_ground_effect_model_loads_and_beats_the_pid() -> None:
     task = "WiSE-GroundEffect-v0"
     model = MODELS / task / "model.zip"
     assert model.exists(), f"no shipped model at {model}"
     score = evaluate(task, str(model), episodes=16, seed=10_000)
     pid = evaluate(task, "pid", episodes=16, seed=10_000)
-    assert score.episodes == 16 and score.crash_rate == 0.0
+    assert score.episodes == 16 and score.crash_rate == 0.0 and score.water_contact_rate == 0.0
     assert score.height_rmse_m < pid.height_rmse_m and score.mean_return > pid.mean_return
+
+
+def test_shipped_takeoff_model_loads_and_takes_off() -> None:
+    model = MODELS / "WiSE-TakeOff-v0" / "model.zip"
+    assert model.exists(), f"no shipped model at {model}"
+    score = evaluate("WiSE-TakeOff-v0", str(model), episodes=16, seed=10_000)
+    assert score.success_rate >= 0.9 and score.crash_rate == 0.0, score
 
 
 def test_train_script_runs_end_to_end(tmp_path: Path) -> None:
@@ -125,3 +132,19 @@ def test_train_script_runs_end_to_end(tmp_path: Path) -> None:
     assert (out / "tb").is_dir() and any((out / "checkpoints").iterdir())
     score = evaluate("WiSE-GroundEffect-v0", str(out / "model.zip"), episodes=4, seed=3)
     assert score.episodes == 4
+
+
+def test_imitation_pretraining_fits_the_controller() -> None:
+    sys.path.insert(0, str(ROOT / "training"))
+    from stable_baselines3 import PPO
+    from stable_baselines3.common.vec_env import VecNormalize
+    from train import pretrain_from_controller
+
+    from wise_gym.sb3 import WiseVecEnv
+
+    norm = VecNormalize(WiseVecEnv("WiSE-GroundEffect-v0", num_envs=16))
+    norm.seed(0)
+    model = PPO("MlpPolicy", norm, n_steps=16, batch_size=64, device="cpu", seed=0)
+    info = pretrain_from_controller(model, norm, "WiSE-GroundEffect-v0", "pid", 4096, 20, 3e-3, iterations=2)
+    assert info["iterations"] == 2 and info["samples"] == 2 * 4096
+    assert info["final_mse"] < 0.05, info

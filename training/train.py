@@ -71,48 +71,69 @@ class HarnessEval(BaseCallback):
 
 
 def pretrain_from_controller(
-    model, env: VecNormalize | None, task: str, controller: str, steps: int, epochs: int, lr: float
+    model,
+    env: VecNormalize | None,
+    task: str,
+    controller: str,
+    steps: int,
+    epochs: int,
+    lr: float,
+    iterations: int = 1,
 ) -> dict:
-    """Behaviour cloning: roll out a baseline controller in the training env (which fits the
-    normaliser), then regress the policy's mean action on the controller's actions."""
+    """Imitation of a baseline controller: DAgger (Ross, Gordon & Bagnell 2011). The first pass
+    rolls out the controller (which also fits the observation normaliser); each further pass rolls
+    out the current policy and labels the states it visits with the controller's actions; the
+    policy's mean action is regressed on all the labels gathered so far."""
     from wise_gym.benchmark import load_policy
 
     venv = model.get_env()
     n = venv.num_envs
-    ctl = load_policy(controller, task, n)
-    if hasattr(ctl, "reset"):
-        ctl.reset(None)
-    venv.reset()
-    raw = env.get_original_obs() if env is not None else venv.reset()
-    xs, ys = [], []
-    for _ in range(max(steps // n, 1)):
-        act = np.asarray(ctl(raw), dtype=np.float32)
-        xs.append(raw.copy())
-        ys.append(act)
-        obs, _, done, _ = venv.step(act)
-        raw = env.get_original_obs() if env is not None else obs
-        if done.any() and hasattr(ctl, "reset"):
-            ctl.reset(done)
-    x = np.concatenate(xs)
-    if env is not None:
-        x = env.normalize_obs(x)
-    y = np.concatenate(ys)
     policy = model.policy
     opt = torch.optim.Adam(policy.parameters(), lr=lr)
-    xt = torch.as_tensor(x, dtype=torch.float32)
-    yt = torch.as_tensor(y, dtype=torch.float32)
-    losses = []
-    for _ in range(epochs):
-        perm = torch.randperm(len(xt))
-        for i in range(0, len(xt), 4096):
-            idx = perm[i : i + 4096]
-            mean = policy.get_distribution(xt[idx]).distribution.mean
-            loss = torch.nn.functional.mse_loss(mean, yt[idx])
-            opt.zero_grad()
-            loss.backward()
-            opt.step()
-        losses.append(loss.item())
-    return {"controller": controller, "samples": int(len(xt)), "epochs": epochs, "final_mse": losses[-1]}
+    raw_xs: list[np.ndarray] = []
+    ys: list[np.ndarray] = []
+    losses: list[float] = []
+    for it in range(iterations):
+        ctl = load_policy(controller, task, n)
+        if hasattr(ctl, "reset"):
+            ctl.reset(None)
+        obs = venv.reset()
+        raw = env.get_original_obs() if env is not None else obs
+        for _ in range(max(steps // n, 1)):
+            label = np.asarray(ctl(raw), dtype=np.float32)
+            act = label if it == 0 else model.predict(obs, deterministic=True)[0]
+            raw_xs.append(raw.copy())
+            ys.append(label)
+            obs, _, done, _ = venv.step(act)
+            raw = env.get_original_obs() if env is not None else obs
+            if done.any() and hasattr(ctl, "reset"):
+                ctl.reset(done)
+        x = np.concatenate(raw_xs)
+        if env is not None:
+            x = env.normalize_obs(x)
+        y = np.concatenate(ys)
+        # Where the controller sits on an actuator limit, aim the Gaussian's mean past it, so that
+        # exploration noise keeps the clipped action on the limit (a take-off needs full throttle).
+        y = np.where(np.abs(y) >= 1.0, np.sign(y) * 1.5, y)
+        xt = torch.as_tensor(x, dtype=torch.float32)
+        yt = torch.as_tensor(y, dtype=torch.float32)
+        for _ in range(epochs):
+            perm = torch.randperm(len(xt))
+            for i in range(0, len(xt), 4096):
+                idx = perm[i : i + 4096]
+                mean = policy.get_distribution(xt[idx]).distribution.mean
+                loss = torch.nn.functional.mse_loss(mean, yt[idx])
+                opt.zero_grad()
+                loss.backward()
+                opt.step()
+            losses.append(loss.item())
+    return {
+        "controller": controller,
+        "iterations": iterations,
+        "samples": int(sum(len(v) for v in raw_xs)),
+        "epochs": epochs,
+        "final_mse": losses[-1],
+    }
 
 
 def load_config(path: Path, task: str) -> dict:
@@ -194,6 +215,7 @@ def main(argv: list[str] | None = None) -> int:
             int(float(pretrain.get("steps", 1e6))),
             int(pretrain.get("epochs", 10)),
             float(pretrain.get("learning_rate", 1e-3)),
+            int(pretrain.get("iterations", 1)),
         )
         harness.init_callback(model)
         s = harness.score()

@@ -18,13 +18,15 @@ WiSE-GroundEffect-v0:
 
 WiSE-TakeOff-v0:
   n_envs: 256
-  n_timesteps: !!float 4e6
-  # The take-off is a long exploration problem (30 s of full throttle before lift-off):
-  # start from behaviour cloning of the PID baseline, then improve on it with PPO.
+  n_timesteps: !!float 2e6
+  # The take-off is a long exploration problem (30 s of full throttle through the hump before
+  # lift-off): start from imitation of the PID baseline (DAgger, 4 passes of 300 k states),
+  # then improve on it with PPO.
   pretrain:
     controller: pid
-    steps: !!float 1.2e6
-    epochs: 10
+    steps: !!float 3e5
+    iterations: 4
+    epochs: 5
     learning_rate: !!float 1e-3
   policy: MlpPolicy
   normalize: true
@@ -38,4 +40,4 @@ WiSE-TakeOff-v0:
   ent_coef: 0.0
   max_grad_norm: 0.5
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
-  eval_every: !!float 1e6
+  eval_every: !!float 5e5
