@@ -4,6 +4,8 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+OBS_NAMES: list[str]
+OBS_SCALES: list[float]
 
 F64 = npt.NDArray[np.float64]
 

@@ -14,6 +14,8 @@ use pyo3::prelude::*;
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("OBS_NAMES", wise_core::task::OBS_NAMES.to_vec())?;
+    m.add("OBS_SCALES", wise_core::task::OBS_SCALES.to_vec())?;
     m.add_class::<simulator::Simulator>()?;
     m.add_class::<task::TaskBatch>()?;
     physics::register(m)?;

@@ -4,33 +4,15 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._core import OBS_NAMES
+from .._core import OBS_SCALES as _OBS_SCALES
 from ..envs import OBS_BOUND
 
 __all__ = ["Controller", "OBS_INDEX", "OBS_SCALES", "decode", "elevator_action", "throttle_action"]
 
-#: Observation entries (see the README's observation table) and their scales.
-OBS_INDEX = {
-    name: i
-    for i, name in enumerate(
-        [
-            "u",
-            "w",
-            "theta",
-            "q",
-            "height",
-            "climb_rate",
-            "wing_height_over_chord",
-            "airspeed",
-            "throttle",
-            "elevator",
-            "hull_clearance",
-            "target_height",
-            "height_error",
-            "time_fraction",
-        ]
-    )
-}
-OBS_SCALES = np.array([40.0, 5.0, 0.25, 0.5, 3.0, 3.0, 0.5, 40.0, 1.0, 0.4, 1.0, 3.0, 1.0, 1.0])
+#: Observation entries (see the README's observation table) and their scales, from the core.
+OBS_INDEX = {name: i for i, name in enumerate(OBS_NAMES)}
+OBS_SCALES = np.array(_OBS_SCALES)
 #: Elevator limits of wise18, rad (the action maps linearly onto them).
 ELEVATOR_LIMITS = (np.radians(-25.0), np.radians(20.0))
 

@@ -118,6 +118,19 @@ pub fn action_to_controls(model: &Model, a: [f64; 2]) -> Controls {
     )
 }
 
+/// Start a new episode in `slot` and report its first observation in `out`.
+fn restart(slot: &mut Slot, out: &mut CraftOutput, model: &Model, cfg: &TaskConfig, fallback: &StateVector) {
+    slot.state = slot.episode.start(model, cfg, fallback);
+    slot.faulted = false;
+    slot.pending_reset = false;
+    *out = CraftOutput {
+        obs: observe(model, &slot.state, slot.episode.target_height, 0.0),
+        reset: true,
+        potential: slot.episode.potential,
+        ..CraftOutput::default()
+    };
+}
+
 impl TaskBatch {
     /// `n` episodes of `cfg` on `model`, integrated with `dt` × `substeps` per control step.
     pub fn new(
@@ -252,15 +265,7 @@ impl TaskBatch {
             if let Some(s) = seeds {
                 slot.episode.rng = ChaCha8Rng::seed_from_u64(s[i]);
             }
-            slot.state = slot.episode.start(model, cfg, fallback);
-            slot.faulted = false;
-            slot.pending_reset = false;
-            *out = CraftOutput {
-                obs: observe(model, &slot.state, slot.episode.target_height, 0.0),
-                reset: true,
-                potential: slot.episode.potential,
-                ..CraftOutput::default()
-            };
+            restart(slot, out, model, cfg, fallback);
         }
         Ok(())
     }
@@ -285,15 +290,7 @@ impl TaskBatch {
         let limit = cfg.time_limit_s;
         let work = |(slot, out): (&mut Slot, &mut CraftOutput), a: &[f64; 2]| {
             if mode == AutoReset::NextStep && slot.pending_reset {
-                slot.state = slot.episode.start(model, cfg, fallback);
-                slot.faulted = false;
-                slot.pending_reset = false;
-                *out = CraftOutput {
-                    obs: observe(model, &slot.state, slot.episode.target_height, 0.0),
-                    reset: true,
-                    potential: slot.episode.potential,
-                    ..CraftOutput::default()
-                };
+                restart(slot, out, model, cfg, fallback);
                 return;
             }
             let c = action_to_controls(model, *a);
