@@ -106,15 +106,18 @@ def test_shipped_takeoff_model_loads_and_takes_off() -> None:
     assert score.success_rate >= 0.9 and score.crash_rate == 0.0, score
 
 
-def test_train_script_runs_end_to_end(tmp_path: Path) -> None:
+@pytest.mark.parametrize("algo", ["ppo", "sac"])
+def test_train_script_runs_end_to_end(tmp_path: Path, algo: str) -> None:
     out = tmp_path / "run"
     cmd = [
         sys.executable,
         str(ROOT / "training/train.py"),
         "--task",
         "WiSE-GroundEffect-v0",
+        "--algo",
+        algo,
         "--config",
-        str(ROOT / "training/configs/ppo.yml"),
+        str(ROOT / f"training/configs/{algo}.yml"),
         "--out",
         str(out),
         "--timesteps",
