@@ -121,6 +121,10 @@ class _Config:
             "num_threads": num_threads,
         }
 
+    def batch(self, num_envs: int, autoreset_mode: str) -> TaskBatch:
+        """The core's task batch for this configuration."""
+        return TaskBatch(num_envs=num_envs, autoreset_mode=autoreset_mode, **self.kwargs)
+
 
 class WiseEnv(gym.Env):
     """One WiSE craft as a Gymnasium environment (see the task tables in the README).
@@ -152,16 +156,7 @@ class WiseEnv(gym.Env):
         _check_render_mode(render_mode)
         self._config = _Config(task, craft, hydro, dt, substeps, num_threads)
         self.render_mode = render_mode
-        self._batch = TaskBatch(
-            task=task,
-            craft=craft,
-            hydro=hydro,
-            num_envs=1,
-            dt=dt,
-            substeps=substeps,
-            num_threads=num_threads,
-            autoreset_mode="disabled",
-        )
+        self._batch = self._config.batch(1, "disabled")
         self.observation_space = observation_space(len(self._batch.obs_names))
         self.action_space = action_space()
         self.metadata = {
@@ -286,16 +281,7 @@ class WiseVectorEnv(gym.vector.VectorEnv):
         if not isinstance(render_craft, (int, np.integer)) or not 0 <= render_craft < num_envs:
             raise ValueError(f"render_craft: {render_craft!r} is not a craft index in [0, {num_envs})")
         self._config = _Config(task, craft, hydro, dt, substeps, num_threads)
-        self._batch = TaskBatch(
-            task=task,
-            craft=craft,
-            hydro=hydro,
-            num_envs=num_envs,
-            dt=dt,
-            substeps=substeps,
-            num_threads=num_threads,
-            autoreset_mode=_MODES[mode],
-        )
+        self._batch = self._config.batch(num_envs, _MODES[mode])
         self.num_envs = num_envs
         self.render_mode = render_mode
         self.autoreset_mode = mode

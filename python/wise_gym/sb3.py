@@ -15,7 +15,6 @@ import gymnasium as gym
 import numpy as np
 from stable_baselines3.common.vec_env import VecEnv
 
-from ._core import TaskBatch
 from .envs import TASKS, _Config, _entropy_seeds, _single_info, action_space, observation_space
 
 __all__ = ["WiseVecEnv"]
@@ -42,16 +41,7 @@ class WiseVecEnv(VecEnv):
     ) -> None:
         task_file = TASKS.get(task, task)
         self._config = _Config(task_file, craft, hydro, dt, substeps, num_threads)
-        self._batch = TaskBatch(
-            task=task_file,
-            craft=craft,
-            hydro=hydro,
-            num_envs=num_envs,
-            dt=dt,
-            substeps=substeps,
-            num_threads=num_threads,
-            autoreset_mode="same_step",
-        )
+        self._batch = self._config.batch(num_envs, "same_step")
         self.render_mode: str | None = None
         super().__init__(num_envs, observation_space(len(self._batch.obs_names)), action_space())
         self._actions: np.ndarray | None = None
