@@ -6,6 +6,7 @@ import numpy.typing as npt
 __version__: str
 OBS_NAMES: list[str]
 OBS_SCALES: list[float]
+OBS_CLIP: float
 
 F64 = npt.NDArray[np.float64]
 

@@ -15,7 +15,7 @@ from gymnasium import spaces
 from gymnasium.vector import AutoresetMode
 from gymnasium.vector.utils import batch_space
 
-from ._core import TaskBatch
+from ._core import OBS_CLIP, TaskBatch
 
 __all__ = ["TASKS", "RENDER_MODES", "WiseEnv", "WiseVectorEnv", "observation_space", "action_space"]
 
@@ -26,7 +26,7 @@ TASKS = {"WiSE-TakeOff-v0": "takeoff", "WiSE-GroundEffect-v0": "ground_effect"}
 RENDER_MODES = ("human", "rgb_array")
 
 #: Observations are clipped to this magnitude by the core.
-OBS_BOUND = 10.0
+OBS_BOUND = float(OBS_CLIP)
 
 _MODES = {
     AutoresetMode.NEXT_STEP: "next_step",

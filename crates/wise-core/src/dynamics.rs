@@ -158,7 +158,7 @@ impl Model {
         let wa = s[W] + env.head_wind * st;
         let airspeed = (ua * ua + wa * wa).sqrt();
         let alpha = wa.atan2(ua);
-        let wing_height = s[H] + craft.ge_ref.0 * st - craft.ge_ref.1 * ct;
+        let wing_height = craft.wing_height_sc(s[H], st, ct);
         let mut out = ForceBreakdown {
             alpha,
             airspeed,

@@ -16,6 +16,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("OBS_NAMES", wise_core::task::OBS_NAMES.to_vec())?;
     m.add("OBS_SCALES", wise_core::task::OBS_SCALES.to_vec())?;
+    m.add("OBS_CLIP", wise_core::task::observation::OBS_CLIP)?;
     m.add_class::<simulator::Simulator>()?;
     m.add_class::<task::TaskBatch>()?;
     physics::register(m)?;

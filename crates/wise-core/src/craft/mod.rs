@@ -150,6 +150,12 @@ impl Craft {
     #[inline]
     pub fn wing_height(&self, h: f64, theta: f64) -> f64 {
         let (s, c) = theta.sin_cos();
+        self.wing_height_sc(h, s, c)
+    }
+
+    /// As [`Craft::wing_height`], with sinθ and cosθ given.
+    #[inline]
+    pub fn wing_height_sc(&self, h: f64, s: f64, c: f64) -> f64 {
         h + self.ge_ref.0 * s - self.ge_ref.1 * c
     }
 }

@@ -178,15 +178,15 @@ impl HullGeometry {
     /// Height above the calm water of the lowest hull point, m (negative: immersed).
     #[inline]
     pub fn lowest_point_height(&self, h: f64, theta: f64) -> f64 {
-        lowest_point_height(&self.keel_corners(), h, theta)
+        let (s, c) = theta.sin_cos();
+        lowest_point_height(&self.keel_corners(), h, s, c)
     }
 }
 
 /// Height above the calm water of the lowest of the keel `corners` (body (x, z), m) for CG
-/// height `h` (m) and pitch `theta` (rad); the keel is straight between them.
+/// height `h` (m) and pitch θ given as `s` = sinθ, `c` = cosθ; the keel is straight between them.
 #[inline]
-pub fn lowest_point_height(corners: &[(f64, f64); 4], h: f64, theta: f64) -> f64 {
-    let (s, c) = theta.sin_cos();
+pub fn lowest_point_height(corners: &[(f64, f64); 4], h: f64, s: f64, c: f64) -> f64 {
     corners
         .iter()
         .map(|&(x, z)| h + x * s - z * c)

@@ -218,12 +218,7 @@ pub fn hydro_forces_sc(
         trim_deg,
         ..HydroForces::default()
     };
-    let lowest = craft
-        .keel_corners
-        .iter()
-        .map(|&(x, z)| s[H] + x * st - z * ct)
-        .fold(f64::INFINITY, f64::min);
-    if env.water_density <= 0.0 || lowest >= 0.0 {
+    if env.water_density <= 0.0 || hull::lowest_point_height(&craft.keel_corners, s[H], st, ct) >= 0.0 {
         return out;
     }
     let rho_g = env.water_density * env.gravity;

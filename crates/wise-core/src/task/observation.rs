@@ -1,6 +1,7 @@
 //! The observation vector: normalised physical quantities (value / scale), clipped to ±10.
 
 use crate::dynamics::Model;
+use crate::hydro::hull::lowest_point_height;
 use crate::state::{earth_velocity, StateVector, ELEVATOR, H, Q, THETA, THROTTLE, U, W};
 
 /// Length of the observation vector.
@@ -39,11 +40,7 @@ pub fn observe(model: &Model, s: &StateVector, target: f64, time_fraction: f64) 
     let (st, ct) = s[THETA].sin_cos();
     let ua = s[U] + model.env.head_wind * ct;
     let wa = s[W] + model.env.head_wind * st;
-    let clearance = craft
-        .keel_corners
-        .iter()
-        .map(|&(x, z)| s[H] + x * st - z * ct)
-        .fold(f64::INFINITY, f64::min);
+    let clearance = lowest_point_height(&craft.keel_corners, s[H], st, ct);
     let raw = [
         s[U],
         s[W],
@@ -51,7 +48,7 @@ pub fn observe(model: &Model, s: &StateVector, target: f64, time_fraction: f64) 
         s[Q],
         s[H],
         climb,
-        craft.wing_height(s[H], s[THETA]) / craft.chord,
+        craft.wing_height_sc(s[H], st, ct) / craft.chord,
         (ua * ua + wa * wa).sqrt(),
         s[THROTTLE],
         s[ELEVATOR],
@@ -71,10 +68,5 @@ pub fn observe(model: &Model, s: &StateVector, target: f64, time_fraction: f64) 
 #[inline]
 pub fn hull_clearance(model: &Model, s: &StateVector) -> f64 {
     let (st, ct) = s[THETA].sin_cos();
-    model
-        .craft
-        .keel_corners
-        .iter()
-        .map(|&(x, z)| s[H] + x * st - z * ct)
-        .fold(f64::INFINITY, f64::min)
+    lowest_point_height(&model.craft.keel_corners, s[H], st, ct)
 }
