@@ -8,8 +8,9 @@ beside the baselines on the same evaluation suite.
 Each seed is trained by ``training/train.py`` into ``RUNS/<task>/seed<k>`` (a run already there is
 re-scored, not retrained: ``--retrain`` to train again), then every run and every baseline is
 scored by the harness on the evaluation suite (seeds 10 000+, never used in training). Per run:
-the success rate and the task's main error (ground effect: the RMS height error; take-off: the time
-to lift off). The intervals are over runs, so they say how much a result depends on the seed.
+the success rate and the task's main error (ground effect: the RMS height error; take-off v0: the time
+to lift off; take-off v1: the time to a clean take-off, over the successful episodes). The intervals
+are over runs, so they say how much a result depends on the seed.
 """
 
 from __future__ import annotations
@@ -30,8 +31,9 @@ ROOT = Path(__file__).resolve().parents[1]
 MAIN_ERROR = {
     "WiSE-GroundEffect-v0": ("height_rmse_m", "height RMSE (m)"),
     "WiSE-TakeOff-v0": ("liftoff_time_s", "lift-off time (s)"),
+    "WiSE-TakeOff-v1": ("success_time_s", "time to success (s)"),
 }
-BASELINES = {"WiSE-GroundEffect-v0": ["pid", "lqr"], "WiSE-TakeOff-v0": ["pid", "lqr"]}
+BASELINES = {task: ["pid", "lqr"] for task in MAIN_ERROR}
 
 
 def iqm_interval(values: np.ndarray, reps: int = 5000, seed: int = 0) -> tuple[float, float, float]:
@@ -76,6 +78,7 @@ def main() -> int:
     args = p.parse_args()
     key, label = MAIN_ERROR[args.task]
     runs = []
+    walls: list[float] = []
     for seed in args.seeds:
         out = args.runs / args.task / f"seed{seed}"
         if args.retrain or not (out / "model.zip").exists():
@@ -84,6 +87,8 @@ def main() -> int:
             args.task, str(out / "model.zip"), args.episodes, EVALUATION_SEED, name=f"seed {seed}"
         )
         runs.append(score)
+        meta = out / "training.json"
+        walls.append(json.loads(meta.read_text())["wall_time_s"] if meta.exists() else math.nan)
         print(f"seed {seed}: success {score.success_rate:.1%}, {label} {getattr(score, key):.3f}", flush=True)
     success = np.array([s.success_rate for s in runs])
     error = np.array([getattr(s, key) for s in runs])
@@ -108,6 +113,9 @@ def main() -> int:
             f"| controller | success | {label} | success range over seeds |",
             "|---|---|---|---|",
             *rows,
+            "",
+            f"Training wall time per run on this machine: median {np.nanmedian(walls):.0f} s "
+            f"(range {np.nanmin(walls):.0f}–{np.nanmax(walls):.0f} s).",
         ]
     )
     print(table)
@@ -115,7 +123,15 @@ def main() -> int:
         args.markdown.write_text(table + "\n")
     if args.json:
         args.json.write_text(
-            json.dumps({"runs": [s.row() for s in runs], "baselines": baselines}, indent=2) + "\n"
+            json.dumps(
+                {
+                    "runs": [s.row() for s in runs],
+                    "wall_time_s": walls,
+                    "baselines": baselines,
+                },
+                indent=2,
+            )
+            + "\n"
         )
     return 0
 

@@ -10,6 +10,7 @@ from wise_gym.benchmark import EVALUATION_SEED, evaluate, markdown
 
 ROOT = Path(__file__).resolve().parents[1]
 TASKS = {
+    "WiSE-TakeOff-v1": ["openloop", "pid", "lqr"],
     "WiSE-TakeOff-v0": ["openloop", "pid", "lqr"],
     "WiSE-GroundEffect-v0": ["pid", "lqr"],
 }

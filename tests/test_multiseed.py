@@ -43,5 +43,8 @@ def test_the_script_trains_scores_and_reports_each_seed(tmp_path: Path) -> None:
     assert set(data["baselines"]) == {"pid", "lqr"}
     table = (tmp_path / "table.md").read_text()
     assert "PPO, 2 seeds (IQM [95 % CI])" in table and "| lqr |" in table
+    # Each run's wall time, read from its training.json, is reported.
+    assert len(data["wall_time_s"]) == 2 and all(w > 0 for w in data["wall_time_s"])
+    assert "Training wall time per run" in table
     # The two seeds are different runs (different policies): not a copy of one run.
     assert data["runs"][0] != data["runs"][1]

@@ -52,6 +52,10 @@ class Score:
     control_effort: float
     mean_return: float
     water_contact_rate: float
+    #: Mean time with the hull in the water, s (from the start; the take-off v1's cost).
+    wet_time_s: float = math.nan
+    #: Mean time to success over the successful episodes, s (NaN if none succeeded).
+    success_time_s: float = math.nan
 
     def row(self) -> dict[str, Any]:
         return asdict(self)
@@ -189,7 +193,7 @@ def evaluate(
     done = np.zeros(episodes, dtype=bool)
     stats = {
         k: np.full(episodes, np.nan)
-        for k in ("success", "reason", "ret", "lt", "lx", "rmse", "pitch", "eff", "wet")
+        for k in ("success", "reason", "ret", "lt", "lx", "rmse", "pitch", "eff", "wet", "wet_s", "len")
     }
     max_steps = env._batch.max_episode_steps + 1
     bar = None
@@ -211,6 +215,8 @@ def evaluate(
                 ("pitch", "ep_pitch_rms_deg"),
                 ("eff", "ep_control_effort"),
                 ("wet", "ep_touched_water"),
+                ("wet_s", "ep_wet_time"),
+                ("len", "ep_length"),
             ]:
                 stats[key][ended] = info[field][ended]
             done |= ended
@@ -220,6 +226,7 @@ def evaluate(
             break
     if bar is not None:
         bar.close()
+    dt = env.control_dt
     env.close()
 
     def mean(x: np.ndarray) -> float:
@@ -239,6 +246,8 @@ def evaluate(
         control_effort=mean(stats["eff"]),
         mean_return=mean(stats["ret"]),
         water_contact_rate=float(np.nansum(stats["wet"]) / episodes),
+        wet_time_s=mean(stats["wet_s"]),
+        success_time_s=mean(np.where(stats["success"] == 1, stats["len"] * dt, np.nan)),
     )
 
 
@@ -254,6 +263,8 @@ COLUMNS = [
     ("pitch_rms_deg", "pitch RMS (deg)", "{:.2f}"),
     ("control_effort", "effort", "{:.4f}"),
     ("water_contact_rate", "touched water", "{:.1%}"),
+    ("wet_time_s", "time on the water (s)", "{:.1f}"),
+    ("success_time_s", "time to success (s)", "{:.1f}"),
     ("mean_return", "mean return", "{:.1f}"),
 ]
 
@@ -273,7 +284,11 @@ def markdown(scores: list[Score]) -> str:
 
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m wise_gym.benchmark", description=__doc__.split("\n\n")[0])
-    p.add_argument("--task", required=True, help="task id (WiSE-TakeOff-v0, WiSE-GroundEffect-v0) or name")
+    p.add_argument(
+        "--task",
+        required=True,
+        help="task id (WiSE-TakeOff-v1, WiSE-TakeOff-v0, WiSE-GroundEffect-v0), name or .toml path",
+    )
     p.add_argument("--controller", required=True, action="append", help="pid, lqr, openloop or model.zip")
     p.add_argument("--episodes", type=int, default=256)
     p.add_argument("--seed", type=int, default=EVALUATION_SEED)

@@ -233,7 +233,8 @@ class WiseEnv(_OnTaskBatch, gym.Env):
     """One WiSE craft as a Gymnasium environment (see the task tables in the README).
 
     Args:
-        task: ``"takeoff"``, ``"ground_effect"`` or a path to a task ``.toml`` file.
+        task: a shipped task (``"takeoff_v1"``, ``"takeoff"``, ``"ground_effect"``: ``wise_gym._core.TASKS``)
+            or a path to a task ``.toml`` file.
         craft: a craft preset (``"wise18"``) or a path to a craft ``.toml`` file.
         hydro: ``"planing"`` (default) or ``"hydrostatic"``.
         dt: physics step, s (default from the core: 0.025, the step study).

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+from ._core import TASK_IDS
+
 __all__ = ["TASKS", "register_envs"]
 
-#: Gymnasium ids and the shipped task (``wise_gym._core.TASKS``) each one runs.
-TASKS = {"WiSE-TakeOff-v0": "takeoff", "WiSE-GroundEffect-v0": "ground_effect"}
+#: Gymnasium ids and the shipped task (``wise_gym._core.TASKS``) each one runs, from the core.
+TASKS: dict[str, str] = dict(TASK_IDS)
 
 
 def register_envs() -> None:

@@ -159,8 +159,8 @@ class WiseVecEnv(VecEnv):
     """N WiSE craft as an SB3 ``VecEnv``.
 
     Args:
-        task: a task id (``"WiSE-TakeOff-v0"``, ``"WiSE-GroundEffect-v0"``), a task name
-            (``"takeoff"``, ``"ground_effect"``) or a task ``.toml`` path.
+        task: a task id (``"WiSE-TakeOff-v1"``, ``"WiSE-TakeOff-v0"``, ``"WiSE-GroundEffect-v0"``),
+            a task name (``"takeoff_v1"``, ``"takeoff"``, ``"ground_effect"``) or a task ``.toml`` path.
         num_envs, craft, hydro, dt, substeps, num_threads: as for ``wise_gym.envs.WiseVectorEnv``.
         render_mode: ``None`` (default), ``"rgb_array"`` (``render()`` returns the frame of craft
             ``render_craft``: what SB3's ``VecVideoRecorder`` records) or ``"human"``.

@@ -51,3 +51,24 @@ WiSE-TakeOff-v0:
   max_grad_norm: 0.5
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-2.0)"
   eval_every: !!float 5e5
+
+WiSE-TakeOff-v1:
+  n_envs: 256
+  n_timesteps: !!float 4e7
+  # From scratch: no imitation, no curriculum, no prior on the actions. The task's costs pull
+  # through the hump (a second on the water costs less at speed) and out of the water (a second
+  # airborne costs less than one on the water), so the policy's own exploration finds the
+  # take-off. gamma 0.99: a 5 s horizon is enough for costs paid every second.
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 128
+  batch_size: 8192
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  max_grad_norm: 0.5
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
+  eval_every: !!float 4e6

@@ -8,7 +8,7 @@ use std::sync::{Arc, OnceLock};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use wise_core::batch::{BatchConfig, BatchEngine, DEFAULT_DT, DEFAULT_SUBSTEPS, WORK_PER_BLOCK};
-use wise_core::state::{state, Controls, StateVector, STATE_DIM};
+use wise_core::state::{state, Controls, StateVector, H, STATE_DIM, THETA, U};
 use wise_core::task::episode::{Episode, LIFTOFF_HEIGHT_M};
 use wise_core::task::observation::hull_clearance;
 use wise_core::task::{
@@ -50,7 +50,7 @@ const CRUISE_SPEED_MS: f64 = 36.0;
 /// The craft presets the batch tests run on.
 const PRESETS: [&str; 2] = ["wise18", "wise18-table"];
 /// The shipped tasks.
-const TASKS: [&str; 2] = ["takeoff", "ground_effect"];
+const TASKS: [&str; 3] = ["takeoff", "takeoff_v1", "ground_effect"];
 
 fn craft(preset: &str) -> Arc<Craft> {
     static WISE18: OnceLock<Arc<Craft>> = OnceLock::new();
@@ -154,12 +154,23 @@ fn assert_end(cfg: &TaskConfig, result: &StepResult, expected: Reason) {
         reason_name(reason),
         reason_name(expected)
     );
-    let crash = cfg.rewards.crash.map_or(0.0, |w| w.weight);
-    let bonus = cfg.rewards.success.map_or(0.0, |w| w.weight);
+    // The one-off terms: weight, plus per_second_left for each second left (exact where that
+    // is 0; the tests of the take-off v1 check the time-left part exactly).
+    let one_off = |b: Option<wise_core::task::config::Bonus>| {
+        b.map_or((0.0, 0.0), |b| {
+            (b.weight, b.weight + b.per_second_left * cfg.time_limit_s)
+        })
+    };
+    let (crash, crash_max) = one_off(cfg.rewards.crash);
+    let (bonus, bonus_max) = one_off(cfg.rewards.success);
     match expected {
         Reason::Success => {
             assert!(terminated && !truncated, "success terminates");
-            assert_eq!(terms.success, bonus, "success bonus");
+            assert!(
+                terms.success >= bonus && terms.success <= bonus_max,
+                "success bonus {} outside [{bonus}, {bonus_max}]",
+                terms.success
+            );
             assert_eq!(terms.crash, 0.0, "no crash at success");
         }
         Reason::TimeLimit => {
@@ -171,7 +182,12 @@ fn assert_end(cfg: &TaskConfig, result: &StepResult, expected: Reason) {
         _ => {
             assert!(terminated && !truncated, "{} terminates", reason_name(expected));
             assert!(crash > 0.0, "the task has a crash term");
-            assert_eq!(terms.crash, -crash, "crash penalty at {}", reason_name(expected));
+            assert!(
+                -terms.crash >= crash && -terms.crash <= crash_max,
+                "crash penalty {} at {} outside [{crash}, {crash_max}]",
+                -terms.crash,
+                reason_name(expected)
+            );
             assert_eq!(terms.success, 0.0, "no bonus at a failure");
         }
     }
@@ -638,6 +654,250 @@ fn ground_effect_success_is_a_dry_episode_on_target_to_the_time_limit() {
     let (ep, _) = episode(&alternating(0.5 * rmse), None);
     for reason in [Reason::None, Reason::Success, Reason::PitchLimit, Reason::WaterContact] {
         assert!(!ep.is_success(&cfg, reason), "{}", reason_name(reason));
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// 3b. The take-off v1: a target drawn per episode and its band, the cost of time on the
+//     water, a success bonus that grows with the time left, crashes that never pay.
+// ---------------------------------------------------------------------------------------
+
+/// Draws of the v1 start distribution checked for their spread.
+const START_DRAWS: usize = 2000;
+/// Each drawn range must be covered to within this fraction of its width at both ends.
+const SPREAD_FRACTION: f64 = 0.02;
+
+#[test]
+fn takeoff_v1_starts_differ_and_stay_inside_the_stated_distribution() {
+    let m = model();
+    let cfg = task("takeoff_v1");
+    let sc = &cfg.start;
+    let speeds = sc.speed_range_ms.expect("v1 starts at a drawn speed");
+    let targets = cfg.target.height_range_m;
+    let rest = m.craft.rest_state();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let (mut t, mut v, mut dh, mut dth) = (vec![], vec![], vec![], vec![]);
+    for _ in 0..START_DRAWS {
+        let mut ep = Episode::default();
+        let s = ep.start(&m, &cfg, sc, &rest, &mut rng);
+        t.push(ep.target_height);
+        v.push(s[U]);
+        dh.push(s[H] - rest[H]);
+        dth.push((s[THETA] - rest[THETA]).to_degrees());
+    }
+    let covers = |what: &str, x: &[f64], lo: f64, hi: f64| {
+        let (min, max) = x
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &y| (a.min(y), b.max(y)));
+        let slack = SPREAD_FRACTION * (hi - lo);
+        assert!(
+            min >= lo - GEOMETRY_TOL && max <= hi + GEOMETRY_TOL,
+            "{what}: [{min}, {max}] outside [{lo}, {hi}]"
+        );
+        assert!(
+            min < lo + slack && max > hi - slack,
+            "{what}: [{min}, {max}] does not cover [{lo}, {hi}]"
+        );
+    };
+    covers("target height", &t, targets[0], targets[1]);
+    covers("start speed", &v, speeds[0], speeds[1]);
+    let (a, b) = (sc.height_perturbation_m, sc.pitch_perturbation_deg);
+    covers("height perturbation", &dh, -a, a);
+    covers("pitch perturbation", &dth, -b, b);
+    // v0 keeps its fixed target, the band's middle, and never draws one.
+    let v0 = task("takeoff");
+    let mut ep = Episode::default();
+    ep.start(&m, &v0, &v0.start, &rest, &mut rng);
+    let band = v0.target.height_range_m;
+    assert_eq!(ep.target_height, 0.5 * (band[0] + band[1]));
+}
+
+#[test]
+fn takeoff_v1_success_is_its_target_band_held_and_pays_for_the_time_left() {
+    let m = model();
+    let cfg = task("takeoff_v1");
+    let tol = cfg.target.height_tolerance_m.expect("v1 settles at a drawn target");
+    let bonus = cfg.rewards.success.expect("a success bonus");
+    assert!(bonus.per_second_left > 0.0, "sooner pays");
+    let hold = cfg.success.hold_time_s.unwrap();
+    let n = (hold / CONTROL_DT).round() as usize;
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for _ in 0..8 {
+        let mut ep = Episode::default();
+        ep.start(&m, &cfg, &cfg.start, &m.craft.rest_state(), &mut rng);
+        let target = ep.target_height;
+        // Just inside the band: success after the whole hold, with the bonus for the time left.
+        let inside = at(target + 0.9 * tol, CRUISE_SPEED_MS, 0.0, 0.0, 0.0);
+        assert!(hull_clearance(&m, &inside) > 0.0);
+        let mut last = None;
+        for k in 0..n {
+            let r = ep.step(&m, &cfg, &inside, [0.0; 2], CONTROL_DT, false);
+            if k + 1 < n {
+                assert_eq!(r.3, Reason::None);
+            }
+            last = Some(r);
+        }
+        let r = last.unwrap();
+        assert_end(&cfg, &r, Reason::Success);
+        let expected = bonus.weight + bonus.per_second_left * (cfg.time_limit_s - ep.t);
+        assert!(
+            (r.0.success - expected).abs() < SUM_TOL,
+            "bonus {} against {expected}",
+            r.0.success
+        );
+        // Just outside it, dry and level: never.
+        let mut ep2 = Episode::default();
+        ep2.target_height = target;
+        let outside = at(target - 1.1 * tol, CRUISE_SPEED_MS, 0.0, 0.0, 0.0);
+        assert!(hull_clearance(&m, &outside) > 0.0);
+        for _ in 0..3 * n {
+            assert_eq!(
+                ep2.step(&m, &cfg, &outside, [0.0; 2], CONTROL_DT, false).3,
+                Reason::None
+            );
+        }
+    }
+}
+
+#[test]
+fn takeoff_v1_charges_every_second_on_the_water_and_a_crash_the_time_it_cuts_short() {
+    let m = model();
+    let cfg = task("takeoff_v1");
+    let wet_cost = cfg.rewards.hull_wet.expect("v1 charges time on the water");
+    let wet = wet_cost.weight;
+    let crash = cfg.rewards.crash.expect("a crash penalty");
+    assert!(
+        crash.per_second_left >= wet,
+        "a crash must cost at least the time on the water it saves"
+    );
+    // Floating at rest from the first step: charged, and counted in the summary.
+    let rest = m.craft.rest_state();
+    let mut ep = episode_at(&m, &cfg, &rest);
+    let steps = 40;
+    for _ in 0..steps {
+        let (terms, _, _, r) = ep.step(&m, &cfg, &rest, [0.0; 2], EXACT_DT, false);
+        assert_eq!(r, Reason::None);
+        assert_eq!(terms.hull_wet, -wet * EXACT_DT);
+        assert_eq!(terms.water_contact, 0.0, "v1 has no in-flight contact term");
+    }
+    let wet_time = ep.summary()[summary_entry("wet_time")];
+    assert!((wet_time - steps as f64 * EXACT_DT).abs() < GEOMETRY_TOL);
+    // Under way the charge falls with speed, to (1 - speed_relief) of it at the target speed
+    // and above, and never lower.
+    let relief = wet_cost.speed_relief;
+    assert!(relief > 0.0 && relief < 1.0);
+    let v_full = cfg.target.speed_ms;
+    let mut last_rate = wet;
+    for v in [0.25 * v_full, 0.5 * v_full, v_full, 1.5 * v_full] {
+        let s = at(wet_height(&m, 0.0), v, 0.0, 0.0, 0.0);
+        let mut e = episode_at(&m, &cfg, &s);
+        let (terms, _, _, _) = e.step(&m, &cfg, &s, [0.0; 2], EXACT_DT, false);
+        let rate = -terms.hull_wet / EXACT_DT;
+        let expected = wet * (1.0 - relief * (v / v_full).min(1.0));
+        assert!(
+            (rate - expected).abs() < SUM_TOL,
+            "at {v} m/s: {rate} against {expected}"
+        );
+        assert!(rate <= last_rate && rate >= (1.0 - relief) * wet - SUM_TOL);
+        last_rate = rate;
+    }
+    // Dry: no charge.
+    let dry = at(AIRBORNE_HEIGHT_M, CRUISE_SPEED_MS, 0.0, 0.0, 0.0);
+    let (terms, _, _, _) = ep.step(&m, &cfg, &dry, [0.0; 2], EXACT_DT, false);
+    assert_eq!(terms.hull_wet, 0.0);
+    // A crash at time t costs its weight plus the time left: ending early on purpose costs
+    // more than floating to the limit.
+    let (terms, terminated, _, r) = ep.step(&m, &cfg, &dry, [0.0; 2], EXACT_DT, true);
+    assert!(terminated && r == Reason::NonFinite);
+    let expected = -(crash.weight + crash.per_second_left * (cfg.time_limit_s - ep.t));
+    assert!((terms.crash - expected).abs() < SUM_TOL);
+    let floating_on = -wet * (cfg.time_limit_s - ep.t);
+    assert!(terms.crash < floating_on);
+}
+
+#[test]
+fn a_drawn_target_potential_ignores_height_while_wet_and_peaks_at_the_target() {
+    // The shipped v1 pays no potential; a task file with a drawn target that does gets this one.
+    let m = model();
+    let mut cfg = task("takeoff_v1");
+    cfg.rewards.shaping.weight = 10.0;
+    let w = cfg.rewards.shaping.weight;
+    let ep = episode_at(&m, &cfg, &m.craft.rest_state());
+    let target = ep.target_height;
+    // Beyond the speed at which the speed part is full, whatever the pitch.
+    let fast = 1.2 * cfg.target.speed_ms;
+    // Planing high on the hump: only the speed part counts.
+    let wet = at(wet_height(&m, 0.07), fast, 0.0, 0.07, 0.0);
+    assert!(wet[H] > m.craft.static_float.height);
+    assert!((ep.potential_of(&m, &cfg, &wet) - 0.5 * w).abs() < SUM_TOL);
+    // Clear of the water at the target and at speed: the whole weight; above or below, less.
+    let on = at(target, fast, 0.0, 0.0, 0.0);
+    assert!((ep.potential_of(&m, &cfg, &on) - w).abs() < SUM_TOL);
+    for dh in [-0.3, 0.3] {
+        let off = at(target + dh, fast, 0.0, 0.0, 0.0);
+        assert!(hull_clearance(&m, &off) > 0.0);
+        assert!(ep.potential_of(&m, &cfg, &off) < w - 0.1 * w * dh.abs() / target);
+    }
+}
+
+#[test]
+fn the_takeoff_charges_the_height_error_only_airborne_and_less_than_the_water() {
+    let m = model();
+    let cfg = task("takeoff_v1");
+    let p = cfg.rewards.height_error.expect("v1 charges the height error");
+    let wet = cfg.rewards.hull_wet.unwrap();
+    // Airborne, however far off the target, costs less per second than any second on the water.
+    assert!(p.weight * p.cap < wet.weight * (1.0 - wet.speed_relief));
+    let mut ep = episode_at(&m, &cfg, &m.craft.rest_state());
+    let float = m.craft.rest_state();
+    let (terms, _, _, _) = ep.step(&m, &cfg, &float, [0.0; 2], CONTROL_DT, false);
+    assert_eq!(terms.height_error, 0.0, "on the water");
+    let off = at(ep.target_height + 0.5, CRUISE_SPEED_MS, 0.0, 0.0, 0.0);
+    assert!(hull_clearance(&m, &off) > 0.0 && off[H] >= LIFTOFF_HEIGHT_M);
+    let (terms, _, _, _) = ep.step(&m, &cfg, &off, [0.0; 2], CONTROL_DT, false);
+    assert!((terms.height_error - p.over(0.5, CONTROL_DT)).abs() < SUM_TOL && terms.height_error < 0.0);
+}
+
+#[test]
+fn the_target_tolerance_and_per_second_terms_are_validated() {
+    let v1 = include_str!("../tasks/takeoff_v1.toml");
+    let ge = include_str!("../tasks/ground_effect.toml");
+    let e = TaskConfig::from_toml_str(
+        &ge.replace("max_offset_m = 0.3", "max_offset_m = 0.3\nheight_tolerance_m = 0.1"),
+        "t",
+    )
+    .unwrap_err();
+    assert!(e.to_string().contains("target.height_tolerance_m"), "{e}");
+    for (from, to, field) in [
+        (
+            "height_tolerance_m = 0.1",
+            "height_tolerance_m = -0.1",
+            "target.height_tolerance_m",
+        ),
+        (
+            "per_second_left = 1.0 }            # -20",
+            "per_second_left = -1.0 }  #",
+            "rewards.crash.per_second_left",
+        ),
+        (
+            "weight = 50.0, per_second_left = 1.0",
+            "weight = 50.0, per_second_left = nan",
+            "rewards.success.per_second_left",
+        ),
+        (
+            "hull_wet = { weight = 1.0,",
+            "hull_wet = { weight = -1.0,",
+            "rewards.hull_wet.weight",
+        ),
+        (
+            "speed_relief = 0.5",
+            "speed_relief = 1.0",
+            "rewards.hull_wet.speed_relief",
+        ),
+    ] {
+        assert!(v1.contains(from), "{from}");
+        let e = TaskConfig::from_toml_str(&v1.replace(from, to), "t").unwrap_err();
+        assert!(e.to_string().contains(field), "{field}: {e}");
     }
 }
 

@@ -212,6 +212,14 @@ fn takeoff_elevator<'py>(py: Python<'py>, t: Vec<f64>) -> PyResult<Bound<'py, Py
 }
 
 /// The shipped craft presets' TOML text, by name (a template for your own craft file).
+/// A task's configuration as a dict (the task file's fields, validated): `task` is a shipped
+/// task's name (`TASKS`) or a path to a task `.toml` file.
+#[pyfunction]
+fn task_config<'py>(py: Python<'py>, task: &str) -> PyResult<Bound<'py, PyAny>> {
+    let cfg = wise_core::task::TaskConfig::load(task).py()?;
+    json_to_py(py, &serde_json::to_string(&cfg).expect("configurations serialise"))
+}
+
 #[pyfunction]
 fn craft_preset_toml(name: &str) -> PyResult<&'static str> {
     presets::get(name).map(|p| p.toml).ok_or_else(|| {
@@ -231,6 +239,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(command_to_action, m)?)?;
     m.add_function(wrap_pyfunction!(takeoff_elevator, m)?)?;
     m.add_function(wrap_pyfunction!(craft_preset_toml, m)?)?;
+    m.add_function(wrap_pyfunction!(task_config, m)?)?;
     m.add("CRAFT_PRESETS", presets::NAMES.to_vec())?;
     m.add("REGIME_NAMES", REGIME_NAMES.to_vec())?;
     m.add("HYDRO_METHODS", HydroMethod::ALL.map(HydroMethod::name).to_vec())?;
@@ -243,13 +252,14 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
         .collect();
     m.add("FAILURE_REASONS", failures)?;
     m.add("LIFTOFF_HEIGHT_M", LIFTOFF_HEIGHT_M)?;
-    m.add(
-        "TASKS",
-        wise_core::task::config::SHIPPED
-            .iter()
-            .map(|(n, _)| *n)
-            .collect::<Vec<_>>(),
-    )?;
+    let shipped = wise_core::task::config::SHIPPED;
+    m.add("TASKS", shipped.iter().map(|t| t.name).collect::<Vec<_>>())?;
+    // Gymnasium id -> shipped task name, in the core's order.
+    let ids = PyDict::new(py);
+    for t in shipped {
+        ids.set_item(t.env_id, t.name)?;
+    }
+    m.add("TASK_IDS", ids)?;
     let s = ElevatorSchedule::paper();
     let schedule = PyDict::new(py);
     schedule.set_item("initial_deg", s.initial_deg)?;

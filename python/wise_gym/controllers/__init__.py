@@ -7,7 +7,7 @@ whose episodes restart). ``make_controller(name, task)`` builds one by name.
 
 from __future__ import annotations
 
-from .._core import DEFAULTS
+from .._core import DEFAULTS, task_config
 from .base import Controller, actions, decode
 from .lqr import LQRController
 from .openloop import OpenLoopTakeoff
@@ -37,8 +37,11 @@ def make_controller(
     hydro: str = DEFAULTS["hydro"],
     control_dt: float = DEFAULTS["control_dt"],
 ) -> Controller:
-    """The baseline ``name`` (one of :data:`BASELINES`) for ``task`` (takeoff or ground_effect) on
-    ``craft`` with ``hydro``, at the control step ``control_dt`` (s)."""
+    """The baseline ``name`` (one of :data:`BASELINES`) for ``task`` on ``craft`` with ``hydro``, at
+    the control step ``control_dt`` (s). ``task`` is a task kind (``takeoff``, ``ground_effect``), a
+    shipped task's name or a task ``.toml`` path; the baseline follows the task's kind."""
+    kinds = ("takeoff", "ground_effect")
+    task = task if task in kinds else task_config(task)["kind"]
     kwargs = {"num_envs": num_envs, "craft": craft, "control_dt": control_dt}
     if name == "pid":
         return PIDController(task=task, hydro=hydro, **kwargs)

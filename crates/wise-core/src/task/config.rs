@@ -82,6 +82,11 @@ pub struct TargetConfig {
     /// (and inside `height_range_m`).
     #[serde(default)]
     pub max_offset_m: Option<f64>,
+    /// Take-off only, optional: the target CG height is drawn per episode from
+    /// `height_range_m` (and observed), and the band to settle in is the target ± this, m.
+    /// Absent (v0), the band is `height_range_m` itself and the target its middle.
+    #[serde(default)]
+    pub height_tolerance_m: Option<f64>,
 }
 
 /// Failure limits (an episode terminates when one is crossed).
@@ -129,6 +134,48 @@ pub struct SuccessConfig {
 pub struct Weight {
     /// The weight (≥ 0; penalties enter with a minus sign).
     pub weight: f64,
+}
+
+/// The cost of a second with the hull in the water: −weight · (1 − speed_relief · min(V/V_t, 1)),
+/// V the ground speed and V_t `target.speed_ms`. With `speed_relief` > 0 the cost falls as the
+/// craft gathers speed, so the long run through the hump is not a plateau of equal costs; it never
+/// falls below (1 − speed_relief) · weight, so any second on the water costs more than one in the air.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WetCost {
+    /// Cost per second at rest (≥ 0).
+    pub weight: f64,
+    /// Fraction of it relieved at `target.speed_ms` and above, in [0, 1); default 0.
+    #[serde(default)]
+    pub speed_relief: f64,
+}
+
+impl WetCost {
+    /// The cost rate at ground speed `v` (m/s) with full relief at `v_full` (m/s), per second (≥ 0).
+    #[inline]
+    pub fn rate(&self, v: f64, v_full: f64) -> f64 {
+        self.weight * (1.0 - self.speed_relief * (v.max(0.0) / v_full).min(1.0))
+    }
+}
+
+/// A one-off reward: `weight`, plus `per_second_left` per second left before the time limit
+/// (a success bonus: reaching it sooner pays; a crash penalty: the time it cuts short is charged).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Bonus {
+    /// The bonus (≥ 0).
+    pub weight: f64,
+    /// Extra bonus per second left before the time limit (≥ 0; default 0).
+    #[serde(default)]
+    pub per_second_left: f64,
+}
+
+impl Bonus {
+    /// The bonus when reached at `t` s of an episode of `limit` s.
+    #[inline]
+    pub fn at(&self, t: f64, limit: f64) -> f64 {
+        self.weight + self.per_second_left * (limit - t).max(0.0)
+    }
 }
 
 /// A capped quadratic penalty per second: −weight · dt · min((x / scale)², cap).
@@ -183,7 +230,7 @@ pub struct RewardConfig {
     /// Time in the band or on target.
     #[serde(default)]
     pub band: Option<Band>,
-    /// Height error from the target, m.
+    /// Height error from the target, m (take-off: only while airborne with the hull clear).
     #[serde(default)]
     pub height_error: Option<Penalty>,
     /// Speed error from `target.speed_ms`, m/s.
@@ -198,12 +245,18 @@ pub struct RewardConfig {
     /// −weight per second of hull contact with the water in flight (take-off: after lift-off).
     #[serde(default)]
     pub water_contact: Option<Weight>,
-    /// +weight once, at success.
+    /// Per second with the hull in the water, from the start: the take-off's cost of time on
+    /// the water (lifting off sooner and skimming less both pay).
     #[serde(default)]
-    pub success: Option<Weight>,
-    /// −weight once, at a failure.
+    pub hull_wet: Option<WetCost>,
+    /// Once, at success: +weight, plus `per_second_left` for each second left before the time limit.
     #[serde(default)]
-    pub crash: Option<Weight>,
+    pub success: Option<Bonus>,
+    /// Once, at a failure: −weight, less `per_second_left` for each second left before the time
+    /// limit (with it equal to `hull_wet`'s weight, a crash costs more than idling on the water
+    /// for the rest of the episode, so ending an episode on purpose never pays).
+    #[serde(default)]
+    pub crash: Option<Bonus>,
 }
 
 fn to_pair<E: serde::de::Error>(v: Vec<f64>) -> std::result::Result<[f64; 2], E> {
@@ -337,6 +390,11 @@ impl TaskConfig {
         c.range("target.height_range_m", t.height_range_m, 0.0, 50.0);
         c.value("target.speed_ms", t.speed_ms, 1.0, 200.0);
         c.optional("target.max_offset_m", t.max_offset_m, GE, 0.0, 50.0);
+        if let Some(tol) = t.height_tolerance_m {
+            if c.presence("target.height_tolerance_m", &t.height_tolerance_m, TAKEOFF) {
+                c.value("target.height_tolerance_m", tol, 1e-3, 50.0);
+            }
+        }
         let l = &self.limits;
         c.value("limits.max_pitch_deg", l.max_pitch_deg, 1.0, 90.0);
         c.value("limits.nose_dive_pitch_deg", l.nose_dive_pitch_deg, 0.0, 90.0);
@@ -367,14 +425,19 @@ impl TaskConfig {
         c.penalty("rewards.height_error", &r.height_error);
         c.penalty("rewards.speed_error", &r.speed_error);
         c.penalty("rewards.pitch_rate", &r.pitch_rate);
-        for (name, w) in [
-            ("rewards.effort", r.effort),
-            ("rewards.water_contact", r.water_contact),
-            ("rewards.success", r.success),
-            ("rewards.crash", r.crash),
-        ] {
+        for (name, w) in [("rewards.effort", r.effort), ("rewards.water_contact", r.water_contact)] {
             if let Some(w) = w {
                 c.weight(name, w.weight);
+            }
+        }
+        if let Some(w) = &r.hull_wet {
+            c.weight("rewards.hull_wet", w.weight);
+            c.value("rewards.hull_wet.speed_relief", w.speed_relief, 0.0, 0.99);
+        }
+        for (name, b) in [("rewards.success", r.success), ("rewards.crash", r.crash)] {
+            if let Some(b) = b {
+                c.weight(name, b.weight);
+                c.value(&format!("{name}.per_second_left"), b.per_second_left, 0.0, 1e6);
             }
         }
         c.errors.into_iter().next().map_or(Ok(()), |e| Err(e.task()))
@@ -395,14 +458,14 @@ impl TaskConfig {
 
     /// A shipped task (see [`SHIPPED`]) or a TOML file by path.
     pub fn load(name_or_path: &str) -> Result<Self> {
-        if let Some((name, text)) = SHIPPED.iter().find(|(n, _)| *n == name_or_path) {
-            return Self::from_toml_str(text, name);
+        if let Some(t) = SHIPPED.iter().find(|t| t.name == name_or_path) {
+            return Self::from_toml_str(t.text, t.name);
         }
         if name_or_path.ends_with(".toml") {
             let text = crate::files::read_text_file(std::path::Path::new(name_or_path)).map_err(WiseError::task)?;
             return Self::from_toml_str(&text, name_or_path);
         }
-        let known: Vec<&str> = SHIPPED.iter().map(|(n, _)| *n).collect();
+        let known: Vec<&str> = SHIPPED.iter().map(|t| t.name).collect();
         Err(WiseError::argument(
             "task",
             format!("unknown task `{name_or_path}` (expected one of {known:?} or a .toml path)"),
@@ -415,10 +478,34 @@ impl TaskConfig {
     }
 }
 
-/// The task files shipped with the library, by name.
-pub const SHIPPED: [(&str, &str); 2] = [
-    ("takeoff", include_str!("../../tasks/takeoff.toml")),
-    ("ground_effect", include_str!("../../tasks/ground_effect.toml")),
+/// A task file shipped with the library.
+#[derive(Debug, Clone, Copy)]
+pub struct ShippedTask {
+    /// Its name (`TaskConfig::load(name)`).
+    pub name: &'static str,
+    /// The Gymnasium id it is registered under.
+    pub env_id: &'static str,
+    /// The TOML text.
+    pub text: &'static str,
+}
+
+/// The task files shipped with the library.
+pub const SHIPPED: [ShippedTask; 3] = [
+    ShippedTask {
+        name: "takeoff",
+        env_id: "WiSE-TakeOff-v0",
+        text: include_str!("../../tasks/takeoff.toml"),
+    },
+    ShippedTask {
+        name: "takeoff_v1",
+        env_id: "WiSE-TakeOff-v1",
+        text: include_str!("../../tasks/takeoff_v1.toml"),
+    },
+    ShippedTask {
+        name: "ground_effect",
+        env_id: "WiSE-GroundEffect-v0",
+        text: include_str!("../../tasks/ground_effect.toml"),
+    },
 ];
 
 #[cfg(test)]
@@ -426,7 +513,7 @@ mod tests {
     use super::*;
 
     fn shipped(name: &str) -> String {
-        SHIPPED.iter().find(|(n, _)| *n == name).unwrap().1.to_string()
+        SHIPPED.iter().find(|t| t.name == name).unwrap().text.to_string()
     }
 
     fn err(text: &str) -> WiseError {
@@ -435,8 +522,8 @@ mod tests {
 
     #[test]
     fn shipped_tasks_load() {
-        for (name, _) in SHIPPED {
-            TaskConfig::load(name).unwrap();
+        for t in SHIPPED {
+            TaskConfig::load(t.name).unwrap();
         }
     }
 

@@ -52,8 +52,10 @@ pub struct RewardTerms {
     pub pitch_rate: f64,
     /// Control-change penalty.
     pub effort: f64,
-    /// Water-contact penalty.
+    /// Water-contact penalty (in flight).
     pub water_contact: f64,
+    /// Hull-in-the-water penalty (from the start).
+    pub hull_wet: f64,
     /// Success bonus.
     pub success: f64,
     /// Failure penalty.
@@ -61,7 +63,7 @@ pub struct RewardTerms {
 }
 
 /// Names of the reward terms, in the order of [`RewardTerms::to_array`].
-pub const TERM_NAMES: [&str; 9] = [
+pub const TERM_NAMES: [&str; 10] = [
     "shaping",
     "band",
     "height_error",
@@ -69,6 +71,7 @@ pub const TERM_NAMES: [&str; 9] = [
     "pitch_rate",
     "effort",
     "water_contact",
+    "hull_wet",
     "success",
     "crash",
 ];
@@ -84,6 +87,7 @@ impl RewardTerms {
             self.pitch_rate,
             self.effort,
             self.water_contact,
+            self.hull_wet,
             self.success,
             self.crash,
         ]
@@ -96,7 +100,7 @@ impl RewardTerms {
 }
 
 /// Names of the episode summary entries (valid when the episode ends).
-pub const EPISODE_NAMES: [&str; 8] = [
+pub const EPISODE_NAMES: [&str; 9] = [
     "return",
     "length",
     "liftoff_time",
@@ -105,6 +109,7 @@ pub const EPISODE_NAMES: [&str; 8] = [
     "pitch_rms_deg",
     "control_effort",
     "touched_water",
+    "wet_time",
 ];
 
 /// Lift-off height of the take-off task, m (the paper's definition: the CG at 1 m).
@@ -135,6 +140,7 @@ pub struct Episode {
     samples: u32,
     touched_water: bool,
     contact_time: f64,
+    wet_time: f64,
 }
 
 impl Episode {
@@ -170,7 +176,12 @@ impl Episode {
                 s
             }
             _ => {
-                self.target_height = 0.5 * (tr[0] + tr[1]);
+                // v1 draws the target per episode; v0's is the band's middle (no draw, so its
+                // random streams are as they were).
+                self.target_height = match cfg.target.height_tolerance_m {
+                    Some(_) => uni(tr[0], tr[1]),
+                    None => 0.5 * (tr[0] + tr[1]),
+                };
                 let mut s = model.craft.rest_state();
                 s[H] += dh;
                 s[THETA] += dth;
@@ -197,9 +208,22 @@ impl Episode {
             TaskKind::Takeoff => {
                 let v = earth_velocity(s).0.max(0.0);
                 let h_f = model.craft.static_float.height;
-                let band_lo = cfg.target.height_range_m[0];
                 let speed = (v / cfg.target.speed_ms).min(1.0);
-                let height = ((s[H] - h_f) / (band_lo - h_f)).clamp(0.0, 1.0);
+                let height = match cfg.target.height_tolerance_m {
+                    // v1: nothing while the hull is wet (planing high on the hump is no
+                    // progress); once clear, full at the target, falling off linearly over
+                    // the target's height above the float.
+                    Some(_) if hull_clearance(model, s) <= 0.0 => 0.0,
+                    Some(_) => {
+                        let rise = (self.target_height - h_f).max(1e-6);
+                        (1.0 - (s[H] - self.target_height).abs() / rise).clamp(0.0, 1.0)
+                    }
+                    // v0: rises from the float to the band's floor, then stays full.
+                    None => {
+                        let band_lo = cfg.target.height_range_m[0];
+                        ((s[H] - h_f) / (band_lo - h_f)).clamp(0.0, 1.0)
+                    }
+                };
                 sh.weight * 0.5 * (speed + height)
             }
             TaskKind::GroundEffect => {
@@ -263,7 +287,10 @@ impl Episode {
         match cfg.kind {
             TaskKind::Takeoff => {
                 let k = &cfg.success;
-                let band = cfg.target.height_range_m;
+                let band = match cfg.target.height_tolerance_m {
+                    Some(tol) => [self.target_height - tol, self.target_height + tol],
+                    None => cfg.target.height_range_m,
+                };
                 let attitude_ok = theta.abs() <= k.max_pitch_deg.unwrap_or(90.0).to_radians()
                     && q.abs() <= k.max_pitch_rate_dps.unwrap_or(1000.0).to_radians();
                 let in_band = flying && !in_water && s[H] >= band[0] && s[H] <= band[1] && attitude_ok;
@@ -281,7 +308,10 @@ impl Episode {
                 }
             }
         }
-        if let Some(p) = &r.height_error {
+        // The take-off charges the height error only once airborne and clear of the water
+        // (on the water it is the hull's cost, `hull_wet`, that counts).
+        let airborne = flying && !in_water;
+        if let (Some(p), true) = (&r.height_error, cfg.kind == TaskKind::GroundEffect || airborne) {
             terms.height_error = p.over(err, dt);
         }
         if let Some(p) = &r.speed_error {
@@ -294,6 +324,12 @@ impl Episode {
         let effort = da[0] * da[0] + da[1] * da[1];
         if let Some(w) = &r.effort {
             terms.effort = -w.weight * effort;
+        }
+        if in_water {
+            self.wet_time += dt;
+            if let Some(w) = &r.hull_wet {
+                terms.hull_wet = -w.rate(v, cfg.target.speed_ms) * dt;
+            }
         }
         if in_water && flying {
             if let Some(w) = &r.water_contact {
@@ -311,15 +347,15 @@ impl Episode {
         };
         terms.shaping = cfg.shaping_gamma * phi - self.potential;
         self.potential = phi;
-        if let (true, Some(w)) = (success, &r.success) {
-            terms.success = w.weight;
+        if let (true, Some(b)) = (success, &r.success) {
+            terms.success = b.at(self.t, cfg.time_limit_s);
         }
-        if let (true, Some(w)) = (failed, &r.crash) {
-            terms.crash = -w.weight;
+        if let (true, Some(b)) = (failed, &r.crash) {
+            terms.crash = -b.at(self.t, cfg.time_limit_s);
         }
         let truncated = !terminated && self.t >= cfg.time_limit_s - 1e-9;
         self.prev_action = action;
-        if flying && !in_water {
+        if airborne {
             self.sq_height_error += err * err;
             self.samples += 1;
         }
@@ -369,6 +405,7 @@ impl Episode {
             (self.sq_pitch / n).sqrt().to_degrees(),
             self.effort / n,
             if self.touched_water { 1.0 } else { 0.0 },
+            self.wet_time,
         ]
     }
 }
