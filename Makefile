@@ -28,8 +28,8 @@ demo: build
 	$(PY) -m wise_gym takeoff --hydro planing
 	$(PY) -m wise_gym.benchmark --no-progress --episodes 32 --task WiSE-GroundEffect-v0 \
 		--controller pid --controller models/WiSE-GroundEffect-v0/model.zip
-	$(PY) -m wise_gym.benchmark --no-progress --episodes 32 --task WiSE-TakeOff-v0 \
-		--controller pid --controller models/WiSE-TakeOff-v0/model.zip
+	$(PY) -m wise_gym.benchmark --no-progress --episodes 32 --task WiSE-TakeOff-v1 \
+		--controller pid --controller models/WiSE-TakeOff-v1/model.zip
 
 lint: build
 	$(CARGO) fmt --all --check
@@ -53,6 +53,8 @@ train: build
 		--out models/WiSE-GroundEffect-v0
 	$(PY) training/train.py --task WiSE-TakeOff-v0 --algo ppo --config training/configs/ppo.yml \
 		--out models/WiSE-TakeOff-v0
+	$(PY) training/train.py --task WiSE-TakeOff-v1 --algo ppo --config training/configs/ppo.yml \
+		--out models/WiSE-TakeOff-v1 --torch-threads 1
 
 ## scores: the README's harness table (256 episodes, seeds 10000+), then the learning results over
 ## five training seeds (IQM with 95 % stratified-bootstrap intervals; runs kept in runs/multiseed)
@@ -62,6 +64,8 @@ scores: build
 		--markdown benchmarks/multiseed_ground_effect.md --json benchmarks/multiseed_ground_effect.json --retrain
 	$(PY) scripts/multiseed.py --task WiSE-TakeOff-v0 --config training/configs/ppo.yml \
 		--markdown benchmarks/multiseed_takeoff.md --json benchmarks/multiseed_takeoff.json --retrain
+	$(PY) scripts/multiseed.py --task WiSE-TakeOff-v1 --config training/configs/ppo.yml \
+		--markdown benchmarks/multiseed_takeoff_v1.md --json benchmarks/multiseed_takeoff_v1.json --retrain
 
 ## study: the step-size convergence study quoted in the README
 study:

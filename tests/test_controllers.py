@@ -183,6 +183,21 @@ def test_shipped_takeoff_model_loads_and_takes_off() -> None:
     assert score.success_rate >= 0.9 and score.crash_rate == 0.0, score
 
 
+def test_shipped_takeoff_v1_model_learned_from_scratch_beats_the_pid() -> None:
+    task = "WiSE-TakeOff-v1"
+    model = MODELS / task / "model.zip"
+    assert model.exists(), f"no shipped model at {model}"
+    # Trained from scratch: its record says no imitation was used.
+    record = json.loads((MODELS / task / "training.json").read_text())
+    assert record["pretraining"] is None and record["task"] == task
+    score = evaluate(task, str(model), episodes=32, seed=10_000)
+    pid = evaluate(task, "pid", episodes=32, seed=10_000)
+    assert score.success_rate >= 0.9 and score.crash_rate == 0.0, score
+    # Off the water and settled sooner than the PID, so it is paid more.
+    assert score.wet_time_s < pid.wet_time_s and score.success_time_s < pid.success_time_s
+    assert score.mean_return > pid.mean_return
+
+
 @pytest.mark.parametrize("algo", ["ppo", "sac"])
 def test_train_script_runs_end_to_end(tmp_path: Path, algo: str) -> None:
     out = tmp_path / "run"
