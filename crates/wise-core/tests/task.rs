@@ -875,8 +875,8 @@ fn the_target_tolerance_and_per_second_terms_are_validated() {
             "target.height_tolerance_m",
         ),
         (
-            "per_second_left = 1.0 }            # -20",
-            "per_second_left = -1.0 }  #",
+            "crash = { weight = 5.0, per_second_left = 1.0 }",
+            "crash = { weight = 5.0, per_second_left = -1.0 }",
             "rewards.crash.per_second_left",
         ),
         (
