@@ -204,6 +204,11 @@ impl Episode {
     /// Φ(s), the progress potential of the task.
     pub fn potential_of(&self, model: &Model, cfg: &TaskConfig, s: &StateVector) -> f64 {
         let sh = &cfg.rewards.shaping;
+        // No potential (the take-off v1): nothing to evaluate, in particular no second hull
+        // clearance per step.
+        if sh.weight == 0.0 {
+            return 0.0;
+        }
         match cfg.kind {
             TaskKind::Takeoff => {
                 let v = earth_velocity(s).0.max(0.0);
