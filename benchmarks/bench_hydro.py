@@ -33,6 +33,37 @@ def schedule() -> np.ndarray:
     return np.column_stack([np.ones(STEPS), elevator])
 
 
+def rollouts_interleaved(
+    sims: dict[str, wise_gym.Simulator], commands: np.ndarray, repeats: int
+) -> dict[str, list[float]]:
+    """Wall time of ``rollout(commands)`` from a fresh reset, per simulator and repeat, the
+    simulators in turn within each repeat (a first, untimed round warms up)."""
+    times: dict[str, list[float]] = {name: [] for name in sims}
+    for r in range(repeats + 1):
+        for name, sim in sims.items():
+            sim.reset()
+            t0 = time.perf_counter()
+            sim.rollout(commands)
+            if r > 0:
+                times[name].append(time.perf_counter() - t0)
+    return times
+
+
+def table(times: dict[str, list[float]], base: str, label: str, n: int, threads: int) -> list[str]:
+    """Markdown rows: craft-steps/s and µs per craft-step on one thread (medians), and each case's
+    time over ``base``'s from the same repeats (the median of the ratios)."""
+    rows = [
+        f"| {label} | craft-steps/s | µs per craft-step on one thread "
+        f"| time / {base}'s (median of repeats) |",
+        "|---|---|---|---|",
+    ]
+    for name, ts in times.items():
+        rate = n * STEPS / statistics.median(ts)
+        ratio = statistics.median(a / b for a, b in zip(ts, times[base], strict=True))
+        rows.append(f"| {name} | {rate:,.0f} | {1e6 / rate * threads:.2f} | {ratio:.2f} |")
+    return rows
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--num-craft", type=int, default=256)
@@ -42,25 +73,11 @@ def main() -> None:
     args = p.parse_args()
     n = args.num_craft
     commands = np.ascontiguousarray(np.broadcast_to(schedule()[:, None, :], (STEPS, n, 2)))
-    sims = {h: wise_gym.Simulator(num_craft=n, hydro=h, num_threads=args.threads) for h in HYDRO_METHODS}
-    times: dict[str, list[float]] = {h: [] for h in HYDRO_METHODS}
-    for r in range(args.repeats + 1):
-        for h, sim in sims.items():
-            sim.reset()
-            t0 = time.perf_counter()
-            sim.rollout(commands)
-            if r > 0:  # the first round warms up
-                times[h].append(time.perf_counter() - t0)
-    base = times["planing"]
-    rows = [
-        "| hydro | craft-steps/s | µs per craft-step on one thread | time / planing's (median of repeats) |",
-        "|---|---|---|---|",
-    ]
-    for h in HYDRO_METHODS:
-        med = statistics.median(times[h])
-        ratio = statistics.median(a / b for a, b in zip(times[h], base, strict=True))
-        rate = n * STEPS / med
-        rows.append(f"| `{h}` | {rate:,.0f} | {1e6 / rate * args.threads:.2f} | {ratio:.2f} |")
+    sims = {
+        f"`{h}`": wise_gym.Simulator(num_craft=n, hydro=h, num_threads=args.threads) for h in HYDRO_METHODS
+    }
+    times = rollouts_interleaved(sims, commands, args.repeats)
+    rows = table(times, "`planing`", "hydro", n, args.threads)
     head = (
         f"N = {n} craft, {args.threads} threads, {STEPS} control steps (30 s of the scripted take-off), "
         f"{args.repeats} repeats."

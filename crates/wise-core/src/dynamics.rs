@@ -7,8 +7,9 @@ use crate::aero::{body_coefficients, AeroInput};
 use crate::craft::Craft;
 use crate::environment::Environment;
 use crate::hydro::strip::AddedMass;
-use crate::hydro::{hydro_forces_sc, BodyForce, HydroMethod};
+use crate::hydro::{hydro_forces_in, BodyForce, HydroMethod};
 use crate::state::{Controls, StateVector, ELEVATOR, H, Q, THETA, THROTTLE, U, W, X};
+use crate::weather::{air_relative_velocity, Local};
 
 /// A craft in its surroundings with a chosen hydrodynamic method: everything the
 /// right-hand side needs besides state and controls. Cheap to clone (the craft is shared).
@@ -48,7 +49,8 @@ pub struct ForceBreakdown {
     pub cd: f64,
     /// Pitching-moment coefficient about the CG.
     pub cm: f64,
-    /// Height of the wing's reference point above the water, m.
+    /// Height of the wing's reference point above the water, m (over waves: above the mean
+    /// surface under its chord, [`crate::weather`]).
     pub wing_height: f64,
     /// Speed coefficient C_v.
     pub cv: f64,
@@ -156,23 +158,29 @@ impl Model {
     }
 
     /// Every force and moment at state `s` (controls only matter through the actuator
-    /// states inside `s`).
+    /// states inside `s`), over calm water in still air.
     pub fn forces(&self, s: &StateVector) -> ForceBreakdown {
-        let (st, ct) = s[THETA].sin_cos();
-        self.forces_sc(s, st, ct)
+        self.forces_in(s, &Local::CALM)
     }
 
-    /// As [`Model::forces`], with sinθ and cosθ of the state given.
+    /// Every force and moment at state `s` in the weather `local` sees.
+    pub fn forces_in(&self, s: &StateVector, local: &Local<'_>) -> ForceBreakdown {
+        let (st, ct) = s[THETA].sin_cos();
+        self.forces_sc(s, st, ct, local)
+    }
+
+    /// As [`Model::forces_in`], with sinθ and cosθ of the state given.
     #[inline]
-    fn forces_sc(&self, s: &StateVector, st: f64, ct: f64) -> ForceBreakdown {
+    fn forces_sc(&self, s: &StateVector, st: f64, ct: f64, local: &Local<'_>) -> ForceBreakdown {
         let craft = &*self.craft;
         let env = &self.env;
-        // Air-relative body velocity: the head wind W adds (W cosθ, W sinθ).
-        let ua = s[U] + env.head_wind * ct;
-        let wa = s[W] + env.head_wind * st;
+        let wing_height_mean = craft.wing_height_sc(s[H], st, ct);
+        // Air-relative body velocity: the head wind W adds (W cosθ, W sinθ); the weather's
+        // air adds its own (the mean wind at the wing's height, and the gust).
+        let (ua, wa) = air_relative_velocity(s, st, ct, env.head_wind, local, wing_height_mean);
         let airspeed = (ua * ua + wa * wa).sqrt();
         let alpha = wa.atan2(ua);
-        let wing_height = craft.wing_height_sc(s[H], st, ct);
+        let wing_height = wing_height_mean - local.elevation_under_wing(craft, s[X], st, ct);
         let mut out = ForceBreakdown {
             alpha,
             airspeed,
@@ -198,7 +206,7 @@ impl Model {
             out.cd = c.cd;
             out.cm = c.cm;
         }
-        let hf = hydro_forces_sc(craft, env, self.hydro, s, st, ct);
+        let hf = hydro_forces_in(craft, env, self.hydro, s, st, ct, local);
         out.hydrostatic = hf.buoyancy;
         out.planing = hf.planing;
         out.friction = hf.friction;
@@ -216,13 +224,20 @@ impl Model {
         out
     }
 
-    /// d(state)/dt at state `s` under controls `c` (paper eqs. 1–4 and the kinematics).
+    /// d(state)/dt at state `s` under controls `c` (paper eqs. 1–4 and the kinematics), over
+    /// calm water in still air.
     /// With a water added mass (the `strip` method) the accelerations solve
     /// (M + A)(u̇, ẇ, q̇) = F + M a_kin instead; with none, the rigid body's equations as they are.
     #[inline]
     pub fn derivatives(&self, s: &StateVector, c: &Controls) -> StateVector {
+        self.derivatives_in(s, c, &Local::CALM)
+    }
+
+    /// As [`Model::derivatives`], in the weather `local` sees.
+    #[inline]
+    pub fn derivatives_in(&self, s: &StateVector, c: &Controls, local: &Local<'_>) -> StateVector {
         let (st, ct) = s[THETA].sin_cos();
-        let fb = self.forces_sc(s, st, ct);
+        let fb = self.forces_sc(s, st, ct, local);
         let f = fb.total();
         if fb.added_mass.is_zero() {
             self.rates(s, c, &f, st, ct)

@@ -16,7 +16,9 @@
 //! - [`dynamics`]: forces and the state derivative;
 //! - [`integrator`]: RK4 and the adaptive reference;
 //! - [`trim`], [`linearize`], [`report`]: steady flight, Jacobians, the stability report;
-//! - [`batch`]: many craft stepped in parallel, with per-craft random streams;
+//! - [`sea`], [`wind`]: waves and the air near the surface;
+//! - [`weather`]: one craft's sea and wind over its episode, and what its equations see;
+//! - [`batch`]: many craft stepped in parallel, with per-craft random streams and weather;
 //! - [`scenario`]: the paper's scripted take-off;
 //! - [`task`]: the reinforcement-learning tasks (observations, rewards, episodes).
 
@@ -41,6 +43,7 @@ pub mod snapshot;
 pub mod state;
 pub mod task;
 pub mod trim;
+pub mod weather;
 pub mod wind;
 
 pub use craft::{Craft, CraftConfig};

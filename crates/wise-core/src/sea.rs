@@ -304,13 +304,89 @@ pub struct Component {
     pub phase: f64,
 }
 
+/// The surface over one Earth station at one instant, to first order ([`Sea::kinematics`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SurfaceKinematics {
+    /// Elevation η above the mean water level, m.
+    pub eta: f64,
+    /// Slope ∂η/∂x (positive: the surface rises towards +x).
+    pub slope: f64,
+    /// Horizontal velocity of the surface water along +x, m/s.
+    pub u: f64,
+    /// Vertical velocity of the surface water, up, m/s.
+    pub w: f64,
+}
+
 /// A realisation of a sea: its component table, built once, evaluated anywhere.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Sea {
+    #[serde(with = "flat_config")]
     config: Option<SeaConfig>,
     /// Sign of the phase speed along +x (see [`Heading::sign`]).
     direction: f64,
     components: Vec<Component>,
+}
+
+/// A sea's configuration in a snapshot. Snapshots are postcard, which cannot read the
+/// internally tagged [`Spectrum`] of the files (`{ kind = "jonswap", gamma = 3.3 }`): there it
+/// travels as a variant index and γ.
+mod flat_config {
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::{Heading, SeaConfig, Spectrum};
+
+    #[derive(Serialize, Deserialize)]
+    struct Flat {
+        /// 0 Pierson–Moskowitz, 1 JONSWAP, 2 regular.
+        kind: u8,
+        gamma: f64,
+        hs: f64,
+        tp: f64,
+        heading: Heading,
+        components: usize,
+        gravity: f64,
+    }
+
+    pub fn serialize<S: Serializer>(c: &Option<SeaConfig>, s: S) -> Result<S::Ok, S::Error> {
+        c.map(|c| {
+            let (kind, gamma) = match c.spectrum {
+                Spectrum::PiersonMoskowitz => (0, 1.0),
+                Spectrum::Jonswap { gamma } => (1, gamma),
+                Spectrum::Regular => (2, 1.0),
+            };
+            Flat {
+                kind,
+                gamma,
+                hs: c.hs,
+                tp: c.tp,
+                heading: c.heading,
+                components: c.components,
+                gravity: c.gravity,
+            }
+        })
+        .serialize(s)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<SeaConfig>, D::Error> {
+        let flat = Option::<Flat>::deserialize(d)?;
+        flat.map(|f| {
+            let spectrum = match f.kind {
+                0 => Spectrum::PiersonMoskowitz,
+                1 => Spectrum::Jonswap { gamma: f.gamma },
+                2 => Spectrum::Regular,
+                k => return Err(serde::de::Error::custom(format!("unknown spectrum index {k}"))),
+            };
+            Ok(SeaConfig {
+                spectrum,
+                hs: f.hs,
+                tp: f.tp,
+                heading: f.heading,
+                components: f.components,
+                gravity: f.gravity,
+            })
+        })
+        .transpose()
+    }
 }
 
 /// Largest |θ| the fast sine and cosine take, rad: 2²⁰ π/2, below which n π/2 is exact in
@@ -573,6 +649,66 @@ impl Sea {
             w += speed * sin;
         });
         (self.direction * u, w)
+    }
+
+    /// The surface at `x` m and `t` s to first order in the wave steepness, from one sine and
+    /// cosine per component: the elevation η, m, its slope ∂η/∂x, and the water's velocity
+    /// at the mean level (`u` along +x, `w` up, m/s; [`Sea::orbital_velocity`] at z = 0).
+    /// Evaluating the velocity at z = 0 rather than at z = η is linear theory's own
+    /// statement of the surface condition (Faltinsen 1990, §2.1): the difference is of
+    /// second order in the steepness k a.
+    #[inline]
+    pub fn kinematics(&self, x: f64, t: f64) -> SurfaceKinematics {
+        let (mut eta, mut slope, mut u, mut w) = (0.0, 0.0, 0.0, 0.0);
+        self.each(x, t, |c, sin, cos| {
+            eta += c.amplitude * cos;
+            slope += c.k * c.amplitude * sin;
+            let speed = c.omega * c.amplitude;
+            u += speed * cos;
+            w += speed * sin;
+        });
+        SurfaceKinematics {
+            eta,
+            slope: -self.direction * slope,
+            u: self.direction * u,
+            w,
+        }
+    }
+
+    /// Per component, the factor that turns its elevation at the middle of a level segment
+    /// of length `length` m into its mean over the segment: `sinc(k ℓ/2) = sin(k ℓ/2)/(k ℓ/2)`
+    /// (the mean of `a cos(d k x' − ω t + φ)` over `x' ∈ [x − ℓ/2, x + ℓ/2]` is
+    /// `a cos θ(x) sinc(k ℓ/2)`, exactly). For [`Sea::mean_elevation`].
+    pub fn segment_factors(&self, length: f64) -> Vec<f64> {
+        self.components
+            .iter()
+            .map(|c| {
+                let half = 0.5 * c.k * length;
+                if half.abs() < 1e-8 {
+                    1.0
+                } else {
+                    half.sin() / half
+                }
+            })
+            .collect()
+    }
+
+    /// Mean elevation, m, over the level segment centred on `x` m at `t` s whose
+    /// [`Sea::segment_factors`] are `factors` (one per component; a shorter slice counts the
+    /// missing factors as 1).
+    #[inline]
+    pub fn mean_elevation(&self, x: f64, t: f64, factors: &[f64]) -> f64 {
+        let mut eta = 0.0;
+        for (i, c) in self.components.iter().enumerate() {
+            let (_, cos) = sin_cos(self.theta(c, x, t));
+            eta += c.amplitude * factors.get(i).copied().unwrap_or(1.0) * cos;
+        }
+        eta
+    }
+
+    /// Whether the sea is flat calm (no components).
+    pub fn is_calm(&self) -> bool {
+        self.components.is_empty()
     }
 
     /// Phase speed of a component of frequency `omega` rad/s along +x, m/s: `d g/ω` (deep

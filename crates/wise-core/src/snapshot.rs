@@ -11,7 +11,7 @@ use crate::error::{Result, WiseError};
 /// First bytes of every snapshot.
 pub const MAGIC: [u8; 8] = *b"WISESNAP";
 /// The format version written; a snapshot of another version is refused.
-pub const VERSION: u16 = 2;
+pub const VERSION: u16 = 3;
 
 fn damaged(message: impl Into<String>) -> WiseError {
     WiseError::argument("data", message)
@@ -25,12 +25,20 @@ pub fn fingerprint(bytes: &[u8]) -> u64 {
 }
 
 /// The identity of an engine's configuration: the craft, the surroundings, the hydro
-/// method and the integration step (what must agree for a restored state to mean the same).
+/// method, the integration step and the weather its episodes are drawn from (what must
+/// agree for a restored state to mean the same).
 pub fn engine_identity(engine: &BatchEngine) -> u64 {
     let model = engine.model();
     let c = engine.config();
-    let text = serde_json::to_string(&(&model.craft.config, &model.env, model.hydro, c.dt.to_bits(), c.substeps))
-        .expect("configurations serialise");
+    let text = serde_json::to_string(&(
+        &model.craft.config,
+        &model.env,
+        model.hydro,
+        c.dt.to_bits(),
+        c.substeps,
+        engine.weather_config(),
+    ))
+    .expect("configurations serialise");
     fingerprint(text.as_bytes())
 }
 

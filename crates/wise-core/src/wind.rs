@@ -291,6 +291,26 @@ impl Dryden {
                 format!("speed × dt is not finite ({speed} × {dt})"),
             ));
         }
+        let mut d = Dryden {
+            scales,
+            step,
+            phi_u: 0.0,
+            noise_u: 0.0,
+            phi_w: [[0.0; 2]; 2],
+            chol_w: [[0.0; 2]; 2],
+            chol_stationary: [[0.0; 2]; 2],
+            c_w: [0.0; 2],
+            x_u: 0.0,
+            x_w: [0.0, 0.0],
+        };
+        d.discretise();
+        Ok(d)
+    }
+
+    /// Set the one-step transitions, noise factors and output row for the current scales and
+    /// step (the closed forms of the module docs).
+    fn discretise(&mut self) {
+        let (scales, step) = (self.scales, self.step);
         let (lu, lw) = (scales.length_u, scales.length_w);
         let phi_u = (-step / lu).exp();
         // Exact AR(1) of the first-order filter: var = σ_u² (1 − e^{−2Δξ/L_u}).
@@ -312,19 +332,25 @@ impl Dryden {
             [PI / (4.0 * lambda * lambda), PI / (2.0 * lambda)],
         ];
         let k = scales.sigma_w * (lw / PI).sqrt();
-        let c_w = [k * lambda * lambda * (1.0 - 3f64.sqrt()), 3f64.sqrt() * k * lambda];
-        Ok(Dryden {
-            scales,
-            step,
-            phi_u,
-            noise_u,
-            phi_w,
-            chol_w: cholesky2(q),
-            chol_stationary: cholesky2(p),
-            c_w,
-            x_u: 0.0,
-            x_w: [0.0, 0.0],
-        })
+        self.phi_u = phi_u;
+        self.noise_u = noise_u;
+        self.phi_w = phi_w;
+        self.chol_w = cholesky2(q);
+        self.chol_stationary = cholesky2(p);
+        self.c_w = [k * lambda * lambda * (1.0 - 3f64.sqrt()), 3f64.sqrt() * k * lambda];
+    }
+
+    /// Advance over a step of `step` m (> 0) with the scales `scales`, both of which may
+    /// differ from the last step's (a craft's airspeed and height change along its track):
+    /// the transitions are rebuilt exactly for them when they do, the filter states carry
+    /// over. Three normals, as [`Dryden::step`]; returns the new gust.
+    pub fn advance<R: Rng + ?Sized>(&mut self, scales: DrydenScales, step: f64, rng: &mut R) -> (f64, f64) {
+        if scales != self.scales || step != self.step {
+            self.scales = scales;
+            self.step = step;
+            self.discretise();
+        }
+        self.step(rng)
     }
 
     /// The intensities and scale lengths.

@@ -63,7 +63,7 @@ impl Simulator {
 #[pymethods]
 impl Simulator {
     #[new]
-    #[pyo3(signature = (craft = "wise18", num_craft = 1, hydro = "planing", dt = DEFAULT_DT, substeps = DEFAULT_SUBSTEPS as i64, num_threads = None, seed = 0))]
+    #[pyo3(signature = (craft = "wise18", num_craft = 1, hydro = "planing", dt = DEFAULT_DT, substeps = DEFAULT_SUBSTEPS as i64, num_threads = None, seed = 0, sea = None, wind = None))]
     fn new(
         py: Python<'_>,
         craft: &str,
@@ -73,6 +73,8 @@ impl Simulator {
         substeps: i64,
         num_threads: Option<i64>,
         seed: i128,
+        sea: Option<&Bound<'_, PyAny>>,
+        wind: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let seed = seed_arg("seed", seed)?;
         let config = BatchConfig {
@@ -85,11 +87,14 @@ impl Simulator {
         // Bounds first: nothing is allocated for an impossible batch.
         config.validate("num_craft").py()?;
         let method: HydroMethod = hydro.parse().py()?;
+        let weather = crate::weather::weather_arg(py, sea, wind)?;
         let name = craft.to_string();
         let engine = py
             .detach(|| -> wise_core::Result<BatchEngine> {
                 let model = Model::new(crate::crafts::load(&name)?, Environment::default(), method);
-                BatchEngine::new(model, config)
+                let mut engine = BatchEngine::new(model, config)?;
+                engine.set_weather(weather)?;
+                Ok(engine)
             })
             .py()?;
         let n = config.num_craft;
@@ -159,6 +164,64 @@ impl Simulator {
     #[getter]
     fn state_names(&self) -> Vec<&'static str> {
         STATE_NAMES.to_vec()
+    }
+
+    /// The sea every reset draws from, as the dict given (None: calm water).
+    #[getter]
+    fn sea<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let engine = lock(&self.engine, CLASS)?;
+        crate::weather::section_to_py(py, engine.weather_config().and_then(|w| w.sea.as_ref()))
+    }
+
+    /// The wind every reset draws from, as the dict given (None: still air).
+    #[getter]
+    fn wind<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let engine = lock(&self.engine, CLASS)?;
+        crate::weather::section_to_py(py, engine.weather_config().and_then(|w| w.wind.as_ref()))
+    }
+
+    /// Each craft's weather now, as (N,) float64 arrays in a dict: `time_s` (since its
+    /// reset), `elevation_m` (the sea under its CG), `elevation_under_wing_m` (the mean over
+    /// its chord, what the ground effect sees), `hs_m` (4√m₀ of its sea realisation),
+    /// `w20_ms` (its mean wind at 20 ft), `gust_u_ms` and `gust_w_ms` (the gust held over the
+    /// next step, along +x and up). Calm craft give zeros.
+    fn weather<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let engine = lock(&self.engine, CLASS)?;
+        let n = engine.len();
+        let craft = &engine.model().craft;
+        let mut cols: [Vec<f64>; 7] = std::array::from_fn(|_| Vec::with_capacity(n));
+        for (s, w) in engine.states().iter().zip(engine.weather()) {
+            let (st, ct) = s[wise_core::state::THETA].sin_cos();
+            let local = w.local(0.0);
+            let sea = w.sea();
+            let (gu, gw) = w.gust();
+            let row = [
+                w.time(),
+                sea.map_or(0.0, |sea| sea.elevation(s[wise_core::state::X], w.time())),
+                local.elevation_under_wing(craft, s[wise_core::state::X], st, ct),
+                sea.map_or(0.0, |sea| 4.0 * sea.variance().sqrt()),
+                w.w20(),
+                gu,
+                gw,
+            ];
+            for (c, v) in cols.iter_mut().zip(row) {
+                c.push(v);
+            }
+        }
+        let d = PyDict::new(py);
+        let names = [
+            "time_s",
+            "elevation_m",
+            "elevation_under_wing_m",
+            "hs_m",
+            "w20_ms",
+            "gust_u_ms",
+            "gust_w_ms",
+        ];
+        for (name, c) in names.into_iter().zip(cols) {
+            d.set_item(name, PyArray1::from_vec(py, c))?;
+        }
+        Ok(d)
     }
 
     /// Names of the force columns.
@@ -359,6 +422,15 @@ impl Simulator {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
         let py = slf.py();
         let s = slf.get();
+        let (seed, sea, wind) = {
+            let engine = lock(&s.engine, CLASS)?;
+            let w = engine.weather_config();
+            (
+                engine.config().seed,
+                crate::weather::section_to_py(py, w.and_then(|w| w.sea.as_ref()))?,
+                crate::weather::section_to_py(py, w.and_then(|w| w.wind.as_ref()))?,
+            )
+        };
         let args = (
             s.craft.clone(),
             s.config.num_craft,
@@ -366,7 +438,9 @@ impl Simulator {
             s.config.dt,
             s.config.substeps,
             s.config.num_threads,
-            lock(&s.engine, CLASS)?.config().seed,
+            seed,
+            sea,
+            wind,
         );
         let state = s.snapshot(py, None)?;
         PyTuple::new(

@@ -9,6 +9,7 @@ use crate::dynamics::{ForceBreakdown, Model};
 use crate::error::{Result, WiseError};
 use crate::integrator::rk4_step;
 use crate::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
+use crate::weather::{air_relative_velocity, Weather, WeatherConfig};
 
 /// Below this many craft a step runs on the calling thread: the threads cost more than
 /// they give (measured in `benchmarks/`).
@@ -99,20 +100,53 @@ pub fn craft_rng(seed: u64, index: usize) -> ChaCha8Rng {
     r
 }
 
-/// Advance one craft by one control step of `substeps` RK4 steps; `false` (and the state
-/// left as it was) if the result is not finite.
+/// Advance one craft by one control step of `substeps` RK4 steps in its weather; `false`
+/// (and the state and weather left as they were) if the result is not finite. A craft with
+/// weather then advances its clock and turbulence from its stream (calm craft draw nothing).
 #[inline]
-pub(crate) fn advance(model: &Model, s: &mut StateVector, c: &Controls, dt: f64, substeps: usize) -> bool {
+pub(crate) fn advance(
+    model: &Model,
+    s: &mut StateVector,
+    weather: &mut Weather,
+    rng: &mut ChaCha8Rng,
+    c: &Controls,
+    dt: f64,
+    substeps: usize,
+) -> bool {
     let mut y = *s;
-    for _ in 0..substeps {
-        y = rk4_step(|x| model.derivatives(x, c), &y, dt);
-    }
-    if y.iter().all(|v| v.is_finite()) {
-        *s = y;
-        true
+    if weather.is_calm() {
+        for _ in 0..substeps {
+            y = rk4_step(|x| model.derivatives(x, c), &y, dt);
+        }
     } else {
-        false
+        for k in 0..substeps {
+            let t0 = dt * k as f64;
+            y = rk4_step_timed(|t, x| model.derivatives_in(x, c, &weather.local(t0 + t)), &y, dt);
+        }
     }
+    if !y.iter().all(|v| v.is_finite()) {
+        return false;
+    }
+    *s = y;
+    if !weather.is_calm() {
+        let (st, ct) = y[crate::state::THETA].sin_cos();
+        let local = weather.local(dt * substeps as f64);
+        let height = model.craft.wing_height_sc(y[crate::state::H], st, ct);
+        let (ua, wa) = air_relative_velocity(&y, st, ct, model.env.head_wind, &local, height);
+        weather.advance(&y, (ua * ua + wa * wa).sqrt(), dt * substeps as f64, rng);
+    }
+    true
+}
+
+/// One classical RK4 step of `dt` from `y` for ẏ = f(τ, y), τ the time into the step (0,
+/// dt/2, dt/2, dt): [`rk4_step`] for a non-autonomous system.
+#[inline]
+fn rk4_step_timed(f: impl Fn(f64, &StateVector) -> StateVector, y: &StateVector, dt: f64) -> StateVector {
+    let k1 = f(0.0, y);
+    let k2 = f(0.5 * dt, &(y + k1 * (0.5 * dt)));
+    let k3 = f(0.5 * dt, &(y + k2 * (0.5 * dt)));
+    let k4 = f(dt, &(y + k3 * dt));
+    y + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0)
 }
 
 /// What the parallel iteration over craft yields: index, ((state, fault flag), stream),
@@ -120,7 +154,10 @@ pub(crate) fn advance(model: &Model, s: &mut StateVector, c: &Controls, dt: f64,
 type Parts<'a, T, I> = (
     usize,
     (
-        ((&'a mut StateVector, &'a mut bool), &'a mut ChaCha8Rng),
+        (
+            ((&'a mut StateVector, &'a mut bool), &'a mut ChaCha8Rng),
+            &'a mut Weather,
+        ),
         (&'a mut T, &'a I),
     ),
 );
@@ -136,9 +173,35 @@ pub struct CraftMut<'a> {
     pub faulted: &'a mut bool,
     /// Its random stream.
     pub rng: &'a mut ChaCha8Rng,
+    /// Its weather.
+    pub weather: &'a mut Weather,
+    /// The weather every craft's episode is drawn from (`None`: calm).
+    pub weather_config: Option<&'a WeatherConfig>,
 }
 
-/// The engine's part of a snapshot: chosen craft's states, fault flags and stream positions.
+impl CraftMut<'_> {
+    /// Draw the craft's weather for a new episode from its stream, for its current state as
+    /// the start (calm, and no draw, when the engine has no weather).
+    pub fn new_weather(&mut self, model: &Model) {
+        *self.weather = match self.weather_config {
+            None => Weather::calm(),
+            Some(cfg) => Weather::draw(cfg, &model.craft, model.env.gravity, self.state, self.rng)
+                .expect("the weather configuration was checked when it was set"),
+        };
+    }
+
+    /// One control step of `substeps` RK4 steps of `dt` s under `controls` in the craft's
+    /// weather, unless it is held; a craft whose state would turn non-finite is held.
+    #[inline]
+    pub fn advance(&mut self, model: &Model, controls: &Controls, dt: f64, substeps: usize) {
+        if !*self.faulted && !advance(model, self.state, self.weather, self.rng, controls, dt, substeps) {
+            *self.faulted = true;
+        }
+    }
+}
+
+/// The engine's part of a snapshot: chosen craft's states, fault flags, stream positions and
+/// weather (sea realisation, clock and turbulence state).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EngineSnapshot {
     /// The craft indices it holds, in order.
@@ -146,6 +209,7 @@ pub struct EngineSnapshot {
     states: Vec<[f64; STATE_DIM]>,
     faulted: Vec<bool>,
     rngs: Vec<ChaCha8Rng>,
+    weather: Vec<Weather>,
 }
 
 impl EngineSnapshot {
@@ -167,6 +231,8 @@ pub struct BatchEngine {
     states: Vec<StateVector>,
     faulted: Vec<bool>,
     rngs: Vec<ChaCha8Rng>,
+    weather: Vec<Weather>,
+    weather_config: Option<WeatherConfig>,
     start: StartDistribution,
     pool: rayon::ThreadPool,
 }
@@ -234,6 +300,8 @@ impl BatchEngine {
             states: vec![rest; n],
             faulted: vec![false; n],
             rngs: (0..n).map(|i| craft_rng(config.seed, i)).collect(),
+            weather: vec![Weather::calm(); n],
+            weather_config: None,
             start: StartDistribution::default(),
             model,
             config,
@@ -281,6 +349,27 @@ impl BatchEngine {
         &self.faulted
     }
 
+    /// The weather every craft's episode is drawn from at its next reset (`None` or a calm
+    /// configuration: calm water and still air), checked. The craft keep their current
+    /// weather until they are reset.
+    pub fn set_weather(&mut self, config: Option<WeatherConfig>) -> Result<()> {
+        if let Some(c) = &config {
+            c.validate()?;
+        }
+        self.weather_config = config.filter(|c| !c.is_calm());
+        Ok(())
+    }
+
+    /// The weather configuration (`None`: calm).
+    pub fn weather_config(&self) -> Option<&WeatherConfig> {
+        self.weather_config.as_ref()
+    }
+
+    /// Each craft's weather.
+    pub fn weather(&self) -> &[Weather] {
+        &self.weather
+    }
+
     /// The distribution sampled by [`BatchEngine::reset_sampled`].
     pub fn set_start_distribution(&mut self, start: StartDistribution) {
         self.start = start;
@@ -316,6 +405,7 @@ impl BatchEngine {
         for i in chosen {
             self.states[i] = StateVector::from_column_slice(&states[i * STATE_DIM..(i + 1) * STATE_DIM]);
             self.faulted[i] = false;
+            self.draw_weather(i);
         }
         Ok(())
     }
@@ -323,12 +413,25 @@ impl BatchEngine {
     /// Reset the craft selected by `mask` (all if `None`) to a start drawn from each one's
     /// own random stream. Clears their fault flags.
     pub fn reset_sampled(&mut self, mask: Option<&[bool]>) -> Result<()> {
-        let craft = &*self.model.craft;
         for i in selected(mask, self.len(), "mask")? {
-            self.states[i] = self.start.sample(craft, &mut self.rngs[i]);
+            self.states[i] = self.start.sample(&self.model.craft, &mut self.rngs[i]);
             self.faulted[i] = false;
+            self.draw_weather(i);
         }
         Ok(())
+    }
+
+    /// Draw craft `i`'s weather for a new episode from its stream (calm without a draw when
+    /// no weather is set).
+    fn draw_weather(&mut self, i: usize) {
+        self.weather[i] = match &self.weather_config {
+            None => Weather::calm(),
+            Some(cfg) => {
+                let m = &self.model;
+                Weather::draw(cfg, &m.craft, m.env.gravity, &self.states[i], &mut self.rngs[i])
+                    .expect("the weather configuration was checked when it was set")
+            }
+        };
     }
 
     /// Reseed every craft's stream: craft i continues on stream i of `seed`.
@@ -391,6 +494,7 @@ impl BatchEngine {
             self.faulted.clone(),
             self.rngs.clone(),
             extra.to_vec(),
+            self.weather.clone(),
         );
         for start in (0..n).step_by(per) {
             if start > 0 && interrupt() {
@@ -398,6 +502,7 @@ impl BatchEngine {
                 self.faulted = backup.1;
                 self.rngs = backup.2;
                 extra.clone_from_slice(&backup.3);
+                self.weather = backup.4;
                 return Err(WiseError::Interrupted);
             }
             let end = (start + per).min(n);
@@ -415,12 +520,16 @@ impl BatchEngine {
         let states = &mut self.states[start..end];
         let faulted = &mut self.faulted[start..end];
         let rngs = &mut self.rngs[start..end];
-        let one = |(k, (((state, faulted), rng), (e, i))): Parts<'_, T, I>| {
+        let weather = &mut self.weather[start..end];
+        let weather_config = self.weather_config.as_ref();
+        let one = |(k, ((((state, faulted), rng), weather), (e, i))): Parts<'_, T, I>| {
             let craft = CraftMut {
                 index: start + k,
                 state,
                 faulted,
                 rng,
+                weather,
+                weather_config,
             };
             work(craft, e, i)
         };
@@ -429,6 +538,7 @@ impl BatchEngine {
                 .iter_mut()
                 .zip(faulted.iter_mut())
                 .zip(rngs.iter_mut())
+                .zip(weather.iter_mut())
                 .zip(extra.iter_mut().zip(inputs))
                 .enumerate()
                 .for_each(one);
@@ -438,6 +548,7 @@ impl BatchEngine {
                     .par_iter_mut()
                     .zip(faulted.par_iter_mut())
                     .zip(rngs.par_iter_mut())
+                    .zip(weather.par_iter_mut())
                     .zip(extra.par_iter_mut().zip(inputs.par_iter()))
                     .enumerate()
                     .with_min_len(CHUNK)
@@ -460,11 +571,7 @@ impl BatchEngine {
         self.for_each_craft_atomic(
             &mut none,
             controls,
-            |c, _, u| {
-                if !*c.faulted && !advance(&model, c.state, u, dt, sub) {
-                    *c.faulted = true;
-                }
-            },
+            |mut c, _, u| c.advance(&model, u, dt, sub),
             interrupt,
         )
     }
@@ -532,11 +639,9 @@ impl BatchEngine {
             let len = per_chunk.min(steps - k0);
             let mut rows: Vec<&mut [[f64; STATE_DIM]]> = scratch.chunks_mut(per_chunk).collect();
             let idx: Vec<usize> = (0..n).collect();
-            self.for_each_craft(&mut rows, &idx, |c, hist, &i| {
+            self.for_each_craft(&mut rows, &idx, |mut c, hist, &i| {
                 for (k, row) in hist.iter_mut().take(len).enumerate() {
-                    if !*c.faulted && !advance(&model, c.state, &controls[(k0 + k) * n + i], dt, sub) {
-                        *c.faulted = true;
-                    }
+                    c.advance(&model, &controls[(k0 + k) * n + i], dt, sub);
                     row.copy_from_slice(c.state.as_slice());
                 }
             });
@@ -551,24 +656,27 @@ impl BatchEngine {
         Ok(())
     }
 
-    /// The force breakdown of every craft at its current state.
+    /// The force breakdown of every craft at its current state, in its weather.
     pub fn forces(&self) -> Vec<ForceBreakdown> {
         let model = &self.model;
+        let one = |(s, w): (&StateVector, &Weather)| model.forces_in(s, &w.local(0.0));
         if self.len() < SERIAL_BELOW {
-            self.states.iter().map(|s| model.forces(s)).collect()
+            self.states.iter().zip(&self.weather).map(one).collect()
         } else {
             self.pool.install(|| {
                 self.states
                     .par_iter()
+                    .zip(self.weather.par_iter())
                     .with_min_len(CHUNK)
-                    .map(|s| model.forces(s))
+                    .map(one)
                     .collect()
             })
         }
     }
 
     /// d(state)/dt for arbitrary states and controls (`m × STATE_DIM` and
-    /// `m × CONTROL_DIM`, row-major), written to `out` (`m × STATE_DIM`).
+    /// `m × CONTROL_DIM`, row-major), written to `out` (`m × STATE_DIM`), over calm water in
+    /// still air (the states belong to no craft, so to no craft's weather).
     pub fn derivatives(&self, states: &[f64], controls: &[f64], out: &mut [f64]) -> Result<()> {
         let m = states.len() / STATE_DIM;
         if states.len() != m * STATE_DIM || controls.len() != m * CONTROL_DIM || out.len() != states.len() {
@@ -641,6 +749,7 @@ impl BatchEngine {
                 .collect(),
             faulted: craft.iter().map(|&i| self.faulted[i]).collect(),
             rngs: craft.iter().map(|&i| self.rngs[i].clone()).collect(),
+            weather: craft.iter().map(|&i| self.weather[i].clone()).collect(),
             craft,
         })
     }
@@ -654,14 +763,17 @@ impl BatchEngine {
             self.states[dst] = StateVector::from_column_slice(&snap.states[src]);
             self.faulted[dst] = snap.faulted[src];
             self.rngs[dst] = snap.rngs[src].clone();
+            self.weather[dst] = snap.weather[src].clone();
         }
         Ok(pairs)
     }
 
     /// Which craft a restore writes, and from which snapshot entry: (craft, entry).
     pub fn restore_pairs(&self, snap: &EngineSnapshot, into: Option<&[usize]>) -> Result<Vec<(usize, usize)>> {
-        let consistent =
-            snap.states.len() == snap.len() && snap.faulted.len() == snap.len() && snap.rngs.len() == snap.len();
+        let consistent = snap.states.len() == snap.len()
+            && snap.faulted.len() == snap.len()
+            && snap.rngs.len() == snap.len()
+            && snap.weather.len() == snap.len();
         if !consistent || snap.states.iter().flatten().any(|v| !v.is_finite()) {
             return Err(WiseError::argument("data", "the snapshot is damaged"));
         }

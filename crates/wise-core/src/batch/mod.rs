@@ -5,7 +5,6 @@
 mod engine;
 mod start;
 
-pub(crate) use engine::advance;
 pub use engine::{
     check_count, craft_rng, BatchConfig, BatchEngine, CraftMut, EngineSnapshot, Interrupt, DEFAULT_DT,
     DEFAULT_SUBSTEPS, MAX_CRAFT, MAX_SUBSTEPS, MAX_THREADS, SERIAL_BELOW, WORK_PER_BLOCK,

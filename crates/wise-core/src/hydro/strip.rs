@@ -44,7 +44,8 @@
 //! Nothing is allocated.
 //!
 //! Waves: each section reads the water surface through [`WaterSurface`] (its elevation and
-//! orbital velocity at the section's Earth station); [`CalmWater`] is the only one today.
+//! orbital velocity at the section's Earth station): [`CalmWater`], or a sea at one instant
+//! ([`WaveSurface`], to first order: the water's velocity at the mean level).
 
 use nalgebra::Matrix3;
 
@@ -53,6 +54,7 @@ use super::hull::{HullGeometry, HullPart, Section};
 use super::{BodyForce, HydroForces};
 use crate::craft::Craft;
 use crate::environment::Environment;
+use crate::sea::Sea;
 use crate::state::{StateVector, H, Q, THETA, U, W, X};
 
 /// Cross-flow drag coefficient C_Dc of a vee section of deadrise β (tan β given), referred
@@ -164,6 +166,27 @@ impl WaterSurface for CalmWater {
     #[inline]
     fn at(&self, _x: f64) -> SurfacePoint {
         SurfacePoint::default()
+    }
+}
+
+/// A sea at one instant, as the sections meet it ([`Sea::kinematics`]).
+#[derive(Debug, Clone, Copy)]
+pub struct WaveSurface<'a> {
+    /// The sea.
+    pub sea: &'a Sea,
+    /// Time, s.
+    pub t: f64,
+}
+
+impl WaterSurface for WaveSurface<'_> {
+    #[inline]
+    fn at(&self, x: f64) -> SurfacePoint {
+        let k = self.sea.kinematics(x, self.t);
+        SurfacePoint {
+            elevation: k.eta,
+            velocity_h: k.u,
+            velocity_up: k.w,
+        }
     }
 }
 

@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::config::{StartConfig, TaskConfig};
 use super::episode::{Episode, Reason, EPISODE_NAMES, TERM_NAMES};
 use super::observation::{observe, OBS_DIM};
-use crate::batch::{advance, craft_rng, BatchConfig, BatchEngine, CraftMut, EngineSnapshot, Interrupt};
+use crate::batch::{craft_rng, BatchConfig, BatchEngine, CraftMut, EngineSnapshot, Interrupt};
 use crate::dynamics::Model;
 use crate::error::{Result, WiseError};
 use crate::state::{Controls, StateVector};
@@ -136,7 +136,7 @@ pub fn controls_to_action(model: &Model, c: &Controls) -> [f64; 2] {
 
 /// Start a new episode for `craft` and report its first observation.
 fn restart(
-    craft: CraftMut<'_>,
+    mut craft: CraftMut<'_>,
     tc: &mut TaskCraft,
     model: &Model,
     (cfg, start): (&TaskConfig, &StartConfig),
@@ -144,6 +144,7 @@ fn restart(
 ) {
     *craft.state = tc.episode.start(model, cfg, start, fallback, craft.rng);
     *craft.faulted = false;
+    craft.new_weather(model);
     tc.pending_reset = false;
     tc.out = CraftOutput {
         obs: observe(model, craft.state, tc.episode.target_height, 0.0),
@@ -309,15 +310,13 @@ impl TaskBatch {
         let (cfg, start, fallback) = (&self.cfg, &self.start, &self.fallback);
         let (dt, sub, mode) = (self.engine.config().dt, self.engine.config().substeps, self.autoreset);
         let limit = cfg.time_limit_s;
-        let work = |craft: CraftMut<'_>, tc: &mut TaskCraft, a: &[f64; 2]| {
+        let work = |mut craft: CraftMut<'_>, tc: &mut TaskCraft, a: &[f64; 2]| {
             if mode == AutoReset::NextStep && tc.pending_reset {
                 restart(craft, tc, &model, (cfg, start), fallback);
                 return;
             }
             let c = action_to_controls(&model, *a);
-            if !*craft.faulted && !advance(&model, craft.state, &c, dt, sub) {
-                *craft.faulted = true;
-            }
+            craft.advance(&model, &c, dt, sub);
             let ep = &mut tc.episode;
             let (terms, terminated, truncated, reason) =
                 ep.step(&model, cfg, craft.state, *a, dt * sub as f64, *craft.faulted);
@@ -347,6 +346,7 @@ impl TaskBatch {
                     AutoReset::SameStep => {
                         *craft.state = ep.start(&model, cfg, start, fallback, craft.rng);
                         *craft.faulted = false;
+                        craft.new_weather(&model);
                         tc.out.obs = observe(&model, craft.state, ep.target_height, 0.0);
                         tc.out.reset = true;
                         tc.out.potential = ep.potential;
