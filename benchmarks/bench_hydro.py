@@ -64,15 +64,26 @@ def table(times: dict[str, list[float]], base: str, label: str, n: int, threads:
     return rows
 
 
-def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def arguments(doc: str) -> argparse.Namespace:
+    """The command line every take-off rollout benchmark takes (``--num-craft``, ``--threads``,
+    ``--repeats``, ``--markdown``)."""
+    p = argparse.ArgumentParser(description=doc.splitlines()[0])
     p.add_argument("--num-craft", type=int, default=256)
     p.add_argument("--threads", type=int, default=2)
     p.add_argument("--repeats", type=int, default=5)
     p.add_argument("--markdown", type=Path)
-    args = p.parse_args()
+    return p.parse_args()
+
+
+def takeoff_commands(n: int) -> np.ndarray:
+    """The scripted take-off's commands for ``n`` craft, (STEPS, n, 2), C-contiguous."""
+    return np.ascontiguousarray(np.broadcast_to(schedule()[:, None, :], (STEPS, n, 2)))
+
+
+def main() -> None:
+    args = arguments(__doc__)
     n = args.num_craft
-    commands = np.ascontiguousarray(np.broadcast_to(schedule()[:, None, :], (STEPS, n, 2)))
+    commands = takeoff_commands(n)
     sims = {
         f"`{h}`": wise_gym.Simulator(num_craft=n, hydro=h, num_threads=args.threads) for h in HYDRO_METHODS
     }

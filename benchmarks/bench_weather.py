@@ -11,11 +11,7 @@ same repeats.
 
 from __future__ import annotations
 
-import argparse
-from pathlib import Path
-
-import numpy as np
-from bench_hydro import STEPS, rollouts_interleaved, schedule, table
+from bench_hydro import STEPS, arguments, rollouts_interleaved, table, takeoff_commands
 
 import wise_gym
 
@@ -30,14 +26,9 @@ CASES = {
 
 
 def main() -> None:
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--num-craft", type=int, default=256)
-    p.add_argument("--threads", type=int, default=2)
-    p.add_argument("--repeats", type=int, default=5)
-    p.add_argument("--markdown", type=Path)
-    args = p.parse_args()
+    args = arguments(__doc__)
     n = args.num_craft
-    commands = np.ascontiguousarray(np.broadcast_to(schedule()[:, None, :], (STEPS, n, 2)))
+    commands = takeoff_commands(n)
     sims = {
         name: wise_gym.Simulator(num_craft=n, num_threads=args.threads, **kw) for name, kw in CASES.items()
     }

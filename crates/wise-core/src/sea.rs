@@ -694,14 +694,14 @@ impl Sea {
     }
 
     /// Mean elevation, m, over the level segment centred on `x` m at `t` s whose
-    /// [`Sea::segment_factors`] are `factors` (one per component; a shorter slice counts the
-    /// missing factors as 1).
+    /// [`Sea::segment_factors`] are `factors` (one per component).
     #[inline]
     pub fn mean_elevation(&self, x: f64, t: f64, factors: &[f64]) -> f64 {
+        debug_assert_eq!(factors.len(), self.components.len(), "one factor per component");
         let mut eta = 0.0;
-        for (i, c) in self.components.iter().enumerate() {
+        for (c, f) in self.components.iter().zip(factors) {
             let (_, cos) = sin_cos(self.theta(c, x, t));
-            eta += c.amplitude * factors.get(i).copied().unwrap_or(1.0) * cos;
+            eta += c.amplitude * f * cos;
         }
         eta
     }

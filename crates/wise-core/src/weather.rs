@@ -331,8 +331,10 @@ impl WeatherConfig {
 /// A discrete gust as one craft meets it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 struct GustState {
-    u: OneMinusCosine,
-    w: OneMinusCosine,
+    /// The 1-cosine shape of unit peak.
+    shape: OneMinusCosine,
+    /// Peak u (along +x) and w (up), m/s.
+    peak: (f64, f64),
     start_s: f64,
     /// Track distance at which the craft entered it, m (`None` before `start_s`).
     entered_at: Option<f64>,
@@ -351,17 +353,18 @@ struct Air {
     held: (f64, f64),
 }
 
+/// Dryden scales for W₂₀ `w20` m/s at the craft's height `height` m (floored at 10 ft, as the
+/// model is).
+fn dryden_scales(w20: f64, height: f64) -> DrydenScales {
+    DrydenScales::low_altitude(w20, height.clamp(DRYDEN_FLOOR, DRYDEN_CEILING))
+        .expect("W20 and the height were checked")
+}
+
 /// Lowest airspeed the turbulence is advected at, m/s: Taylor's frozen field moves past the
 /// craft at its airspeed, and would stop with it.
 pub const TURBULENCE_MIN_SPEED: f64 = 1.0;
 
 impl Air {
-    /// Dryden scales at the craft's height (floored at 10 ft, as the model is).
-    fn scales(&self, height: f64) -> DrydenScales {
-        let h = height.clamp(DRYDEN_FLOOR, DRYDEN_CEILING);
-        DrydenScales::low_altitude(self.profile.w20, h).expect("W20 and the height were checked")
-    }
-
     /// The discrete gust at track position `x` m and episode time `t` s (entering it when
     /// `t` reaches its start).
     fn discrete(&mut self, x: f64, t: f64) -> (f64, f64) {
@@ -372,7 +375,10 @@ impl Air {
             g.entered_at = Some(x);
         }
         match g.entered_at {
-            Some(x0) => (g.u.at(x - x0), g.w.at(x - x0)),
+            Some(x0) => {
+                let v = g.shape.at(x - x0);
+                (g.peak.0 * v, g.peak.1 * v)
+            }
             None => (0.0, 0.0),
         }
     }
@@ -425,12 +431,6 @@ impl Local<'_> {
             None => (0.0, 0.0),
             Some((profile, direction)) => (direction * profile.speed(height) + self.gust.0, self.gust.1),
         }
-    }
-
-    /// Whether the water is flat calm.
-    #[inline]
-    pub fn is_calm_water(&self) -> bool {
-        self.sea.is_none()
     }
 
     /// Mean sea elevation under the wing's chord, m, for a craft whose CG is at track
@@ -488,24 +488,19 @@ impl Weather {
                     direction: spec.heading.sign(),
                     dryden: None,
                     gust: spec.gust.map(|g| GustState {
-                        u: OneMinusCosine {
-                            amplitude: g.u_ms,
+                        shape: OneMinusCosine {
+                            amplitude: 1.0,
                             length: g.length_m,
                             hold: g.hold,
                         },
-                        w: OneMinusCosine {
-                            amplitude: g.w_ms,
-                            length: g.length_m,
-                            hold: g.hold,
-                        },
+                        peak: (g.u_ms, g.w_ms),
                         start_s: g.start_s,
                         entered_at: None,
                     }),
                     held: (0.0, 0.0),
                 };
                 if spec.turbulence {
-                    let scales = air.scales(start[H]);
-                    let mut d = Dryden::new(scales, TURBULENCE_MIN_SPEED, 1.0)?;
+                    let mut d = Dryden::new(dryden_scales(w20, start[H]), TURBULENCE_MIN_SPEED, 1.0)?;
                     let g = d.reset(rng);
                     air.dryden = Some(d);
                     air.held = g;
@@ -568,10 +563,9 @@ impl Weather {
         let t = self.time;
         if let Some(air) = self.air.as_mut() {
             let (mut u, mut w) = (0.0, 0.0);
-            let scales = air.scales(s[H]);
             if let Some(d) = air.dryden.as_mut() {
                 let step = airspeed.max(TURBULENCE_MIN_SPEED) * dt;
-                (u, w) = d.advance(scales, step, rng);
+                (u, w) = d.advance(dryden_scales(air.profile.w20, s[H]), step, rng);
             }
             let (du, dw) = air.discrete(s[X], t);
             air.held = (u + du, w + dw);
