@@ -1,5 +1,5 @@
 """Command line: ``python -m wise_gym takeoff --hydro planing [--craft NAME] [--json]`` and
-``python -m wise_gym plot {takeoff,hydrostatics,frames,readme} [--hydro planing] [--out DIR]``."""
+``python -m wise_gym plot {takeoff,hydrostatics,frames,readme,sea-state} [--hydro planing] [--out DIR]``."""
 
 from __future__ import annotations
 
@@ -64,6 +64,22 @@ def _write_plots(plots, args: argparse.Namespace) -> int:
         image, _ = plots.takeoff_frames(hydro=args.hydro, craft=args.craft)
         Path(out).mkdir(parents=True, exist_ok=True)
         paths = [plots.save_image(image, Path(out) / f"takeoff_frames_{args.hydro}.png")]
+    elif args.what == "sea-state":
+        from .benchmark import sea_state_markdown, sea_state_sweep
+
+        rows = sea_state_sweep(
+            list(args.task or ["WiSE-TakeOffRough-v0", "WiSE-GroundEffectRough-v0"]),
+            list(args.controller or ["pid", "lqr"]),
+            list(range(4)),
+            episodes=args.episodes,
+            craft=args.craft,
+            hydro=args.hydro,
+        )
+        table = sea_state_markdown(rows)
+        print(table)
+        if args.markdown:
+            Path(args.markdown).write_text(table + "\n")
+        paths = plots.write_sea_state(rows, out, dpi=args.dpi)
     else:
         paths = plots.write_readme_figures(out, craft=args.craft)
     for path in paths:
@@ -145,10 +161,17 @@ def main(argv: list[str] | None = None) -> int:
     p = sub.add_parser("plot", help="the paper's figures as PNG files (needs matplotlib; frames: pygame)")
     p.add_argument(
         "what",
-        choices=["takeoff", "hydrostatics", "frames", "readme"],
+        choices=["takeoff", "hydrostatics", "frames", "readme", "sea-state"],
         help="takeoff: time histories (Figs. 18-30), R/W against C_v and the hydrostatics (Figs. 5-7); "
-        "hydrostatics: Figs. 5-7; frames: rendered take-off frames; readme: the README's pictures",
+        "hydrostatics: Figs. 5-7; frames: rendered take-off frames; readme: the README's pictures; "
+        "sea-state: success and main error against sea state per controller (a harness sweep)",
     )
+    p.add_argument("--task", action="append", help="sea-state: a task id (repeat; default: the rough tasks)")
+    p.add_argument(
+        "--controller", action="append", help="sea-state: a baseline or model.zip (default: pid, lqr)"
+    )
+    p.add_argument("--episodes", type=int, default=128, help="sea-state: episodes per point")
+    p.add_argument("--markdown", help="sea-state: also write the table to this file")
     p.add_argument("--hydro", choices=HYDRO_METHODS, default=DEFAULTS["hydro"])
     p.add_argument("--craft", default=DEFAULTS["craft"], help="preset name or path to a craft .toml")
     p.add_argument("--out", default="figures", help="directory for the PNG files (created)")

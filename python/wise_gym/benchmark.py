@@ -30,7 +30,15 @@ from gymnasium.vector import AutoresetMode
 from ._core import DEFAULTS, FAILURE_REASONS, HYDRO_METHODS
 from .envs import TASKS, WiseVectorEnv
 
-__all__ = ["Score", "evaluate", "load_policy", "main"]
+__all__ = [
+    "Score",
+    "SeaStateScore",
+    "evaluate",
+    "load_policy",
+    "main",
+    "sea_state_markdown",
+    "sea_state_sweep",
+]
 
 #: Suite seeds used by the README table (training never uses seeds at or above 10 000).
 EVALUATION_SEED = 10_000
@@ -282,12 +290,74 @@ def markdown(scores: list[Score]) -> str:
     return "\n".join([head, rule, *rows])
 
 
+#: The task's main error in the harness figures: a :class:`Score` field and its label.
+MAIN_ERROR = {
+    "ground_effect": ("height_rmse_m", "height RMSE (m)"),
+    "takeoff": ("success_time_s", "time to success (s)"),
+}
+
+
+@dataclass
+class SeaStateScore:
+    """A :class:`Score` of one controller on one task at one sea state (WMO code)."""
+
+    sea_state: int
+    score: Score
+
+    def row(self) -> dict[str, Any]:
+        return {"sea_state": self.sea_state, **self.score.row()}
+
+
+def sea_state_sweep(
+    tasks: list[str],
+    controllers: list[str],
+    sea_states: list[int],
+    episodes: int = 128,
+    seed: int = EVALUATION_SEED,
+    num_threads: int | None = None,
+    **env_kwargs: Any,
+) -> list[SeaStateScore]:
+    """Every controller on every task at every sea state: the task's own weather with only its sea
+    state fixed (``sea_state=k``; the wind as the task draws it), on the same seeds."""
+    return [
+        SeaStateScore(k, evaluate(t, c, episodes, seed, num_threads=num_threads, sea_state=k, **env_kwargs))
+        for t in tasks
+        for c in controllers
+        for k in sea_states
+    ]
+
+
+def sea_state_markdown(rows: list[SeaStateScore]) -> str:
+    """Success, crash rate and the task's main error per sea state, one row per task and controller."""
+    from ._core import task_config
+
+    codes = sorted({r.sea_state for r in rows})
+    head = "| task | controller | " + " | ".join(f"SS {k}" for k in codes) + " |"
+    lines = [head, "|---|---|" + "---|" * len(codes)]
+    seen: dict[tuple[str, str], dict[int, Score]] = {}
+    for r in rows:
+        seen.setdefault((r.score.task, r.score.controller), {})[r.sea_state] = r.score
+    for (task, controller), by_code in seen.items():
+        key, label = MAIN_ERROR[task_config(_task_name(task))["kind"]]
+        cells = []
+        for k in codes:
+            sc = by_code.get(k)
+            if sc is None:
+                cells.append("")
+                continue
+            err = getattr(sc, key)
+            err_text = "-" if math.isnan(err) else f"{err:.3g}"
+            cells.append(f"{sc.success_rate:.0%} ({sc.crash_rate:.0%} crash; {err_text})")
+        lines.append(f"| {task} | {controller} ({label}) | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m wise_gym.benchmark", description=__doc__.split("\n\n")[0])
     p.add_argument(
         "--task",
         required=True,
-        help="task id (WiSE-TakeOff-v1, WiSE-TakeOff-v0, WiSE-GroundEffect-v0), name or .toml path",
+        help="task id (e.g. WiSE-TakeOff-v1, WiSE-GroundEffectRough-v0: wise_gym.TASKS), name or .toml path",
     )
     p.add_argument("--controller", required=True, action="append", help="pid, lqr, openloop or model.zip")
     p.add_argument("--episodes", type=int, default=256)

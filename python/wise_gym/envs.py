@@ -152,6 +152,7 @@ class _Config:
         dt: float,
         substeps: int,
         num_threads: int | None,
+        weather: dict[str, Any] | None = None,
     ) -> None:
         self.kwargs = {
             "task": task,
@@ -160,6 +161,7 @@ class _Config:
             "dt": dt,
             "substeps": substeps,
             "num_threads": num_threads,
+            **(weather or {}),
         }
 
     def batch(self, num_envs: int, autoreset_mode: str) -> TaskBatch:
@@ -168,6 +170,25 @@ class _Config:
 
 
 _OPTIONS = ("start", "reset_mask")
+
+
+def _weather(sea: Any, sea_state: Any, wind: Any) -> dict[str, Any]:
+    """The weather overrides given (the core reads and checks them; None keeps the task file's)."""
+    given = {"sea": sea, "sea_state": sea_state, "wind": wind}
+    return {k: v for k, v in given.items() if v is not None}
+
+
+def _weather_info(batch: TaskBatch, reset: np.ndarray) -> dict[str, np.ndarray]:
+    """What each reset drew of its weather (only for a task with weather): ``sea_hs_m`` (H_s of
+    the craft's sea realisation, m) and ``wind_w20_ms`` (its mean wind at 20 ft, m/s)."""
+    if batch.sea is None and batch.wind is None:
+        return {}
+    w = batch.weather()
+    out: dict[str, np.ndarray] = {}
+    for key, col in (("sea_hs_m", "hs_m"), ("wind_w20_ms", "w20_ms")):
+        out[key] = np.where(reset, w[col], 0.0)
+        out[f"_{key}"] = reset.copy()
+    return out
 
 
 def _apply_start(batch: TaskBatch, options: dict[str, Any] | None, allowed: tuple[str, ...]) -> None:
@@ -233,7 +254,7 @@ class WiseEnv(_OnTaskBatch, gym.Env):
     """One WiSE craft as a Gymnasium environment (see the task tables in the README).
 
     Args:
-        task: a shipped task (``"takeoff_v1"``, ``"takeoff"``, ``"ground_effect"``: ``wise_gym._core.TASKS``)
+        task: a shipped task (``"takeoff_v1"``, ``"takeoff_rough"``, ...: ``wise_gym._core.TASKS``)
             or a path to a task ``.toml`` file.
         craft: a craft preset (``"wise18"``) or a path to a craft ``.toml`` file.
         hydro: ``"planing"`` (default) or ``"hydrostatic"``.
@@ -243,6 +264,14 @@ class WiseEnv(_OnTaskBatch, gym.Env):
         render_mode: ``None`` (default: nothing is drawn, no per-step cost), ``"rgb_array"``
             (``render()`` returns the side view as an (400, 600, 3) uint8 array) or ``"human"``
             (a pygame window, drawn at every step and reset at the control rate).
+        sea: the task file's ``[sea]`` section replaced by this dict (same keys, e.g.
+            ``{"sea_state": [0, 3], "components": 32}``); None keeps the task file's.
+        sea_state: only the sea state of the task's sea (or of the default JONSWAP sea): a WMO
+            code 0-5 or a ``[low, high]`` range drawn per episode. Not with ``sea``.
+        wind: the ``[wind]`` section replaced by this dict, or only its mean wind at 20 ft (m/s:
+            a number or a ``[low, high]`` range) on the task's wind (or on a head wind with
+            Dryden turbulence). The reset's info reports each episode's draw (``sea_hs_m``,
+            ``wind_w20_ms``) when the task has weather.
 
     ``snapshot()`` returns the whole state of the episode as bytes (physics, actuators, random
     stream, episode bookkeeping); ``restore(data)`` puts it back, and stepping on is bit-identical.
@@ -261,9 +290,13 @@ class WiseEnv(_OnTaskBatch, gym.Env):
         substeps: int = _SUBSTEPS,
         num_threads: int | None = 1,
         render_mode: str | None = None,
+        sea: dict[str, Any] | None = None,
+        sea_state: int | list[int] | None = None,
+        wind: float | list[float] | dict[str, Any] | None = None,
     ) -> None:
         _check_render_mode(render_mode)
-        self._config = _Config(task, craft, hydro, dt, substeps, num_threads)
+        weather = _weather(sea, sea_state, wind)
+        self._config = _Config(task, craft, hydro, dt, substeps, num_threads, weather)
         self.render_mode = render_mode
         self._batch = self._config.batch(1, "disabled")
         self.observation_space = observation_space(len(self._batch.obs_names))
@@ -292,7 +325,11 @@ class WiseEnv(_OnTaskBatch, gym.Env):
             self._view.reset(self._batch.state[0], out["obs"][0])
             if self.render_mode == "human":
                 self.render()
-        return out["obs"][0].copy(), {"potential": float(out["potential"][0])}
+        info = {"potential": float(out["potential"][0])}
+        info.update(
+            {k: float(v[0]) for k, v in _weather_info(self._batch, out["reset"]).items() if k[0] != "_"}
+        )
+        return out["obs"][0].copy(), info
 
     def step(self, action):
         if not self._started:
@@ -384,6 +421,7 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
         render_mode: ``None`` (default), ``"rgb_array"`` or ``"human"``, as for :class:`WiseEnv`,
             for the one craft ``render_craft``: ``render()`` returns its frame (not a tuple of all).
         render_craft: index of the craft that is drawn (default 0).
+        sea, sea_state, wind: the weather, as for :class:`WiseEnv` (each craft draws its own).
 
     Seeds (``reset(seed=...)``): an integer ``s`` seeds craft i with ``s + i`` (all must lie in
     [0, 2**64)); a sequence of ``num_envs`` integers or ``None`` seeds each craft (``None``: it keeps
@@ -409,12 +447,15 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
         autoreset_mode: AutoresetMode | str = AutoresetMode.NEXT_STEP,
         render_mode: str | None = None,
         render_craft: int = 0,
+        sea: dict[str, Any] | None = None,
+        sea_state: int | list[int] | None = None,
+        wind: float | list[float] | dict[str, Any] | None = None,
     ) -> None:
         mode = _mode(autoreset_mode)
         _check_render_mode(render_mode)
         if not _is_int(num_envs):
             raise InvalidArgumentError(f"invalid argument `num_envs`: expected an integer, got {num_envs!r}")
-        self._config = _Config(task, craft, hydro, dt, substeps, num_threads)
+        self._config = _Config(task, craft, hydro, dt, substeps, num_threads, _weather(sea, sea_state, wind))
         # The core checks num_envs (and every other argument) first.
         self._batch = self._config.batch(int(num_envs), mode.value)
         if not _is_int(render_craft) or not 0 <= render_craft < num_envs:
@@ -474,7 +515,8 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
             self._view.reset(self._batch.state[i], obs[i])
             if self.render_mode == "human":
                 self.render()
-        return obs, {"potential": np.where(reset, out["potential"], 0.0), "_potential": reset}
+        info = {"potential": np.where(reset, out["potential"], 0.0), "_potential": reset}
+        return obs, {**info, **_weather_info(self._batch, reset)}
 
     def step(self, actions):
         if not self._started:

@@ -23,6 +23,7 @@ from .envs import (
     _Config,
     _entropy_seeds,
     _View,
+    _weather,
     action_space,
     observation_space,
     seed_list,
@@ -159,12 +160,13 @@ class WiseVecEnv(VecEnv):
     """N WiSE craft as an SB3 ``VecEnv``.
 
     Args:
-        task: a task id (``"WiSE-TakeOff-v1"``, ``"WiSE-TakeOff-v0"``, ``"WiSE-GroundEffect-v0"``),
-            a task name (``"takeoff_v1"``, ``"takeoff"``, ``"ground_effect"``) or a task ``.toml`` path.
+        task: a task id (``"WiSE-TakeOff-v1"``, ``"WiSE-GroundEffectRough-v0"``, ...), a task name
+            (``"takeoff_v1"``, ``"ground_effect_rough"``, ...: ``wise_gym._core.TASKS``) or a ``.toml`` path.
         num_envs, craft, hydro, dt, substeps, num_threads: as for ``wise_gym.envs.WiseVectorEnv``.
         render_mode: ``None`` (default), ``"rgb_array"`` (``render()`` returns the frame of craft
             ``render_craft``: what SB3's ``VecVideoRecorder`` records) or ``"human"``.
         render_craft: the craft drawn (default 0).
+        sea, sea_state, wind: the weather, as for ``wise_gym.envs.WiseEnv``.
     """
 
     def __init__(
@@ -178,10 +180,14 @@ class WiseVecEnv(VecEnv):
         num_threads: int | None = None,
         render_mode: str | None = None,
         render_craft: int = 0,
+        sea: dict[str, Any] | None = None,
+        sea_state: int | list[int] | None = None,
+        wind: float | list[float] | dict[str, Any] | None = None,
     ) -> None:
         _check_render_mode(render_mode)
         task_file = TASKS.get(task, task)
-        self._config = _Config(task_file, craft, hydro, dt, substeps, num_threads)
+        weather = _weather(sea, sea_state, wind)
+        self._config = _Config(task_file, craft, hydro, dt, substeps, num_threads, weather)
         self._batch = self._config.batch(num_envs, "same_step")
         if not 0 <= int(render_craft) < num_envs:
             raise InvalidArgumentError(

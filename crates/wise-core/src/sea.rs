@@ -659,14 +659,22 @@ impl Sea {
     /// second order in the steepness k a.
     #[inline]
     pub fn kinematics(&self, x: f64, t: f64) -> SurfaceKinematics {
+        self.weighted_kinematics(x, t, std::iter::repeat(1.0))
+    }
+
+    /// The sums of [`Sea::kinematics`] with each component's amplitude times its weight.
+    #[inline(always)]
+    fn weighted_kinematics(&self, x: f64, t: f64, weights: impl Iterator<Item = f64>) -> SurfaceKinematics {
         let (mut eta, mut slope, mut u, mut w) = (0.0, 0.0, 0.0, 0.0);
-        self.each(x, t, |c, sin, cos| {
-            eta += c.amplitude * cos;
-            slope += c.k * c.amplitude * sin;
-            let speed = c.omega * c.amplitude;
+        for (c, f) in self.components.iter().zip(weights) {
+            let (sin, cos) = sin_cos(self.theta(c, x, t));
+            let a = c.amplitude * f;
+            eta += a * cos;
+            slope += c.k * a * sin;
+            let speed = c.omega * a;
             u += speed * cos;
             w += speed * sin;
-        });
+        }
         SurfaceKinematics {
             eta,
             slope: -self.direction * slope,
@@ -704,6 +712,17 @@ impl Sea {
             eta += c.amplitude * f * cos;
         }
         eta
+    }
+
+    /// [`Sea::kinematics`] averaged over the level segment centred on `x` m at `t` s whose
+    /// [`Sea::segment_factors`] are `factors`: the mean elevation, the mean slope (the rise
+    /// from one end to the other over the length), the mean water velocity at the mean level.
+    /// Each component's sin θ and cos θ average to the value at the middle times its factor,
+    /// so the cost is that of one point.
+    #[inline]
+    pub fn mean_kinematics(&self, x: f64, t: f64, factors: &[f64]) -> SurfaceKinematics {
+        debug_assert_eq!(factors.len(), self.components.len(), "one factor per component");
+        self.weighted_kinematics(x, t, factors.iter().copied())
     }
 
     /// Whether the sea is flat calm (no components).

@@ -11,7 +11,7 @@ use crate::error::{Result, WiseError};
 /// First bytes of every snapshot.
 pub const MAGIC: [u8; 8] = *b"WISESNAP";
 /// The format version written; a snapshot of another version is refused.
-pub const VERSION: u16 = 3;
+pub const VERSION: u16 = 4;
 
 fn damaged(message: impl Into<String>) -> WiseError {
     WiseError::argument("data", message)

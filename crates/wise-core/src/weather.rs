@@ -21,14 +21,16 @@
 //!   penetration is measured from the local elevation and its velocity relative to the local
 //!   orbital velocity of the surface water (Zarnick 1978's relative-motion form). The
 //!   `planing` and `hydrostatic` hulls are tables and fits for a plane water surface; over
-//!   waves they see the plane tangent to the sea at the step's Earth station, moving with
-//!   the water there: the hull's height and trim are measured from that plane, its velocity
-//!   relative to the surface water's (the tangent-plane, or "long-wave", approximation of
-//!   low-order seakeeping models: right while the waves are long against the wetted length,
-//!   a few beams in planing; at rest the whole hull is wet and short waves are averaged
-//!   wrongly by it). Its buoyancy then acts normal to the plane, as the Froude–Krylov
-//!   pressure's gradient does under a long wave to first order. The plane's own rotation
-//!   rate (of order ω k a) is not added to the pitch rate.
+//!   waves they see the sea's mean plane under the keel: per component, the mean over the
+//!   keel's length ℓ (bow to stern, level) of its elevation, slope and surface velocity,
+//!   which is the value at mid-length times `sinc(k ℓ/2)` exactly, as for the wing. The
+//!   hull's height and trim are measured from that plane, its velocity relative to the
+//!   plane's water ([`hull_water_plane`]; the long-wave approximation of low-order
+//!   seakeeping models, right while the waves are long against the hull; waves shorter than
+//!   it average out instead of tilting the plane, so the slope does not grow with the
+//!   spectrum's tail as a point's slope would). Its buoyancy then acts normal to the plane,
+//!   as the Froude–Krylov pressure's gradient does under a long wave to first order. The
+//!   plane's own rotation rate (of order ω k a) is not added to the pitch rate.
 //!
 //! **Random stream.** At each reset of a craft with weather configured, after its start
 //! state: the sea (one uniform for the sea-state draw when a range is given, then the
@@ -42,7 +44,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::craft::Craft;
 use crate::error::{Result, WiseError};
-use crate::sea::{Heading, Sea, SeaConfig, Spectrum, DEFAULT_COMPONENTS, DEFAULT_GAMMA, MAX_COMPONENTS};
+use crate::sea::{
+    Heading, Sea, SeaConfig, Spectrum, SurfaceKinematics, DEFAULT_COMPONENTS, DEFAULT_GAMMA, MAX_COMPONENTS,
+};
 use crate::state::{StateVector, H, THETA, U, W, X};
 use crate::wind::{Dryden, DrydenScales, LogProfile, OneMinusCosine, DRYDEN_CEILING, DRYDEN_FLOOR, Z0_CATEGORY_C};
 
@@ -183,6 +187,24 @@ fn range_check(name: &str, lo: f64, hi: f64, min: f64, strict: bool) -> Result<(
 }
 
 impl SeaSpec {
+    /// `base` (a task file's sea, or the defaults when `None`) with its sea state replaced by
+    /// `sea_state` and any explicit H_s and T_p dropped.
+    pub fn at_sea_state(base: Option<SeaSpec>, sea_state: Drawn<u32>) -> SeaSpec {
+        SeaSpec {
+            sea_state: Some(sea_state),
+            hs_m: None,
+            tp_s: None,
+            ..base.unwrap_or(SeaSpec {
+                spectrum: default_spectrum(),
+                sea_state: None,
+                hs_m: None,
+                tp_s: None,
+                heading: default_heading(),
+                components: default_components(),
+            })
+        }
+    }
+
     /// Check every field; the error names the first one out of its range.
     pub fn validate(&self) -> Result<()> {
         match (self.sea_state, self.hs_m, self.tp_s) {
@@ -271,6 +293,21 @@ fn draw_f64<R: Rng + ?Sized>(d: Drawn<f64>, rng: &mut R) -> f64 {
 }
 
 impl WindSpec {
+    /// `base` (a task file's wind, or the defaults when `None`: a head wind over sea-like
+    /// roughness with Dryden turbulence) with its mean wind at 20 ft replaced by `w20_ms`.
+    pub fn at_w20(base: Option<WindSpec>, w20_ms: Drawn<f64>) -> WindSpec {
+        WindSpec {
+            w20_ms,
+            ..base.unwrap_or(WindSpec {
+                w20_ms,
+                heading: default_heading(),
+                z0_m: default_z0(),
+                turbulence: true,
+                gust: None,
+            })
+        }
+    }
+
     /// Check every field; the error names the first one out of its range.
     pub fn validate(&self) -> Result<()> {
         let (lo, hi) = self.w20_ms.bounds();
@@ -391,6 +428,8 @@ pub struct Weather {
     sea: Option<Sea>,
     /// The chord-average factors of the sea's components for this craft's wing.
     chord_factors: Vec<f64>,
+    /// Its keel-length factors for the hull's water plane.
+    hull_factors: Vec<f64>,
     air: Option<Air>,
     /// Time since the reset, s.
     time: f64,
@@ -404,6 +443,8 @@ pub struct Local<'a> {
     pub sea: Option<&'a Sea>,
     /// Its chord-average factors for the wing.
     pub chord_factors: &'a [f64],
+    /// Its keel-length factors for the hull's water plane.
+    pub hull_factors: &'a [f64],
     /// Time at which the sea is evaluated, s.
     pub t: f64,
     /// Mean wind profile and its sign along +x (`None`: still air).
@@ -417,6 +458,7 @@ impl Local<'static> {
     pub const CALM: Local<'static> = Local {
         sea: None,
         chord_factors: &[],
+        hull_factors: &[],
         t: 0.0,
         wind: None,
         gust: (0.0, 0.0),
@@ -431,6 +473,14 @@ impl Local<'_> {
             None => (0.0, 0.0),
             Some((profile, direction)) => (direction * profile.speed(height) + self.gust.0, self.gust.1),
         }
+    }
+
+    /// The mean wind along +x, m/s, at height `height` m above the mean water (0 in still
+    /// air; the gust and turbulence not included).
+    #[inline]
+    pub fn mean_wind(&self, height: f64) -> f64 {
+        self.wind
+            .map_or(0.0, |(profile, direction)| direction * profile.speed(height))
     }
 
     /// Mean sea elevation under the wing's chord, m, for a craft whose CG is at track
@@ -478,6 +528,10 @@ impl Weather {
             .as_ref()
             .map(|s| s.segment_factors(craft.chord()))
             .unwrap_or_default();
+        let hull_factors = sea
+            .as_ref()
+            .map(|s| s.segment_factors(keel_length(craft)))
+            .unwrap_or_default();
         let air = match &config.wind {
             None => None,
             Some(spec) => {
@@ -513,6 +567,7 @@ impl Weather {
         Ok(Weather {
             sea,
             chord_factors,
+            hull_factors,
             air,
             time: 0.0,
         })
@@ -549,6 +604,7 @@ impl Weather {
         Local {
             sea: self.sea.as_ref(),
             chord_factors: &self.chord_factors,
+            hull_factors: &self.hull_factors,
             t: self.time + dt,
             wind: self.air.as_ref().map(|a| (&a.profile, a.direction)),
             gust: self.air.as_ref().map_or((0.0, 0.0), |a| a.held),
@@ -592,19 +648,37 @@ pub fn air_relative_velocity(
     (s[U] - (vh * ct + vup * st), s[W] - (vh * st - vup * ct))
 }
 
-/// A craft's state seen from the plane tangent to the sea at Earth station `xr` (module
-/// docs): height above the plane along its normal, trim from it, body velocity relative to
-/// the surface water; with sin and cos of the relative trim.
+/// Length of the keel along the body x axis, bow to stern, m: the segment the hull's water
+/// plane is the mean over.
+pub fn keel_length(craft: &Craft) -> f64 {
+    let c = &craft.keel_corners;
+    (c[0].0 - c[3].0).abs()
+}
+
+/// The sea's mean plane under the keel of a craft at `s` (sinθ, cosθ given) at the time
+/// `local` sees (module docs), with the Earth station it is referred to (the keel's
+/// mid-length); `None` over calm water.
 #[inline]
-pub fn relative_to_tangent_plane(
+pub fn hull_water_plane(
+    craft: &Craft,
     s: &StateVector,
     st: f64,
     ct: f64,
-    sea: &Sea,
-    xr: f64,
-    t: f64,
-) -> (StateVector, f64, f64) {
-    let k = sea.kinematics(xr, t);
+    local: &Local<'_>,
+) -> Option<(SurfaceKinematics, f64)> {
+    let sea = local.sea?;
+    let c = &craft.keel_corners;
+    let (x, z) = (0.5 * (c[0].0 + c[3].0), 0.5 * (c[0].1 + c[3].1));
+    let xm = station(s, x, z, st, ct);
+    Some((sea.mean_kinematics(xm, local.t, local.hull_factors), xm))
+}
+
+/// A craft's state seen from the water plane `k` referred to Earth station `xr` (its
+/// elevation there, its slope and its water's velocity; module docs): height above the plane
+/// along its normal, trim from it, body velocity relative to the plane's water; with sin and
+/// cos of the relative trim.
+#[inline]
+pub fn relative_to_plane(s: &StateVector, st: f64, ct: f64, k: &SurfaceKinematics, xr: f64) -> (StateVector, f64, f64) {
     let n = (1.0 + k.slope * k.slope).sqrt();
     let (sa, ca) = (k.slope / n, 1.0 / n);
     let mut r = *s;

@@ -14,6 +14,8 @@
 //! and correlations; MIL-F-8785C's scales at 1000 ft; the log profile at 20 ft; the 1-cosine
 //! gust's peak and length; bad arguments named.
 
+mod common;
+
 use std::f64::consts::{PI, TAU};
 
 use nalgebra::Matrix4;
@@ -57,16 +59,6 @@ fn jonswap_by_hand(w: f64, hs: f64, wp: f64, gamma: f64) -> f64 {
         * gamma.powf((-(w - wp).powi(2) / (2.0 * sigma * sigma * wp * wp)).exp())
 }
 
-/// Composite Simpson over [a, b] with n (even) intervals.
-fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
-    let h = (b - a) / n as f64;
-    let mut s = f(a) + f(b);
-    for i in 1..n {
-        s += f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
-    }
-    s * h / 3.0
-}
-
 #[test]
 fn pierson_moskowitz_band_energy_is_the_closed_form() {
     let (hs, tp) = (1.5, 6.0);
@@ -96,12 +88,12 @@ fn spectra_are_the_published_formulas_and_jonswap_keeps_m0() {
             assert!((ours - hand).abs() <= 1e-12 * hand.abs().max(1e-300), "γ {gamma} ω {w}");
         }
         // The whole spectrum, by Simpson on a fine grid: m₀ = H_s²/16 within 2 %.
-        let m0 = simpson(|w| jonswap_by_hand(w, hs, wp, gamma), 0.2 * wp, 30.0 * wp, 200_000);
+        let m0 = common::simpson(|w| jonswap_by_hand(w, hs, wp, gamma), 0.2 * wp, 30.0 * wp, 200_000);
         let ratio = m0 / (hs * hs / 16.0);
         assert!((ratio - 1.0).abs() < 0.02, "γ {gamma}: m0 ratio {ratio}");
         // A realisation carries the band's energy exactly.
         let sea = Sea::new(&config(Spectrum::Jonswap { gamma }, hs, tp), &mut craft_rng(2, 0)).unwrap();
-        let band = simpson(|w| jonswap_by_hand(w, hs, wp, gamma), BAND.0 * wp, BAND.1 * wp, 200_000);
+        let band = common::simpson(|w| jonswap_by_hand(w, hs, wp, gamma), BAND.0 * wp, BAND.1 * wp, 200_000);
         assert!((sea.variance() / band - 1.0).abs() < 1e-5, "γ {gamma}");
         println!("gamma {gamma}: m0/(Hs²/16) = {ratio:.4}, band share {:.4}", band / m0);
     }
@@ -477,7 +469,7 @@ fn dryden_spectra_integrate_to_the_variances() {
     // ∫₀^∞ Φ dω with ω = tan(θ) V/L on [0, π/2]: a bounded, smooth integrand (its value
     // at π/2 is the limit, taken just below), by Simpson.
     for (which, l, sigma) in [(0, s.length_u, s.sigma_u), (1, s.length_w, s.sigma_w)] {
-        let integral = simpson(
+        let integral = common::simpson(
             |th: f64| {
                 let th = th.min(PI / 2.0 - 1e-9);
                 let w = th.tan() * v / l;

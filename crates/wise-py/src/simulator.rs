@@ -186,42 +186,7 @@ impl Simulator {
     /// `w20_ms` (its mean wind at 20 ft), `gust_u_ms` and `gust_w_ms` (the gust held over the
     /// next step, along +x and up). Calm craft give zeros.
     fn weather<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let engine = lock(&self.engine, CLASS)?;
-        let n = engine.len();
-        let craft = &engine.model().craft;
-        let mut cols: [Vec<f64>; 7] = std::array::from_fn(|_| Vec::with_capacity(n));
-        for (s, w) in engine.states().iter().zip(engine.weather()) {
-            let (st, ct) = s[wise_core::state::THETA].sin_cos();
-            let local = w.local(0.0);
-            let sea = w.sea();
-            let (gu, gw) = w.gust();
-            let row = [
-                w.time(),
-                sea.map_or(0.0, |sea| sea.elevation(s[wise_core::state::X], w.time())),
-                local.elevation_under_wing(craft, s[wise_core::state::X], st, ct),
-                sea.map_or(0.0, |sea| 4.0 * sea.variance().sqrt()),
-                w.w20(),
-                gu,
-                gw,
-            ];
-            for (c, v) in cols.iter_mut().zip(row) {
-                c.push(v);
-            }
-        }
-        let d = PyDict::new(py);
-        let names = [
-            "time_s",
-            "elevation_m",
-            "elevation_under_wing_m",
-            "hs_m",
-            "w20_ms",
-            "gust_u_ms",
-            "gust_w_ms",
-        ];
-        for (name, c) in names.into_iter().zip(cols) {
-            d.set_item(name, PyArray1::from_vec(py, c))?;
-        }
-        Ok(d)
+        crate::weather::weather_now(py, &*lock(&self.engine, CLASS)?)
     }
 
     /// Names of the force columns.

@@ -163,7 +163,8 @@ impl TaskBatch {
 #[pymethods]
 impl TaskBatch {
     #[new]
-    #[pyo3(signature = (task = "takeoff", craft = "wise18", hydro = "planing", num_envs = 1, dt = DEFAULT_DT, substeps = DEFAULT_SUBSTEPS as i64, num_threads = None, autoreset_mode = "next_step"))]
+    #[pyo3(signature = (task = "takeoff", craft = "wise18", hydro = "planing", num_envs = 1, dt = DEFAULT_DT, substeps = DEFAULT_SUBSTEPS as i64, num_threads = None, autoreset_mode = "next_step", sea = None, sea_state = None, wind = None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         task: &str,
@@ -174,6 +175,9 @@ impl TaskBatch {
         substeps: i64,
         num_threads: Option<i64>,
         autoreset_mode: &str,
+        sea: Option<&Bound<'_, PyAny>>,
+        sea_state: Option<&Bound<'_, PyAny>>,
+        wind: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let config = BatchConfig {
             num_craft: count_arg("num_envs", num_envs)?,
@@ -187,10 +191,11 @@ impl TaskBatch {
         let method: HydroMethod = hydro.parse().py()?;
         let mode: AutoReset = autoreset_mode.parse().py()?;
         let n = config.num_craft;
-        let (task, craft) = (task.to_string(), craft.to_string());
+        let mut cfg = TaskConfig::load(task).py()?;
+        (cfg.sea, cfg.wind) = crate::weather::task_weather(py, (cfg.sea, cfg.wind), [sea, sea_state, wind])?;
+        let craft = craft.to_string();
         let batch = py
             .detach(|| -> wise_core::Result<CoreBatch> {
-                let cfg = TaskConfig::load(&task)?;
                 let model = Model::new(crate::crafts::load(&craft)?, Environment::default(), method);
                 CoreBatch::new(model, cfg, config, mode)
             })
@@ -229,6 +234,24 @@ impl TaskBatch {
     #[getter]
     fn num_envs(&self) -> usize {
         self.num_envs
+    }
+
+    /// The sea each episode draws its own from, as a task file's `[sea]` section (None: calm).
+    #[getter]
+    fn sea<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::weather::section_to_py(py, self.cfg.sea.as_ref())
+    }
+
+    /// The wind each episode draws its own from, as a task file's `[wind]` section (None: still air).
+    #[getter]
+    fn wind<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::weather::section_to_py(py, self.cfg.wind.as_ref())
+    }
+
+    /// Each episode's weather now, as (N,) float64 arrays in a dict: the columns of
+    /// `Simulator.weather` (`hs_m` and `w20_ms` are what its reset drew).
+    fn weather<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        crate::weather::weather_now(py, lock(&self.batch, CLASS)?.engine())
     }
 
     /// Worker threads.

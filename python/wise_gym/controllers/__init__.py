@@ -41,12 +41,15 @@ def make_controller(
     the control step ``control_dt`` (s). ``task`` is a task kind (``takeoff``, ``ground_effect``), a
     shipped task's name or a task ``.toml`` path; the baseline follows the task's kind."""
     kinds = ("takeoff", "ground_effect")
-    task = task if task in kinds else task_config(task)["kind"]
+    config = None if task in kinds else task_config(task)
+    task = task if config is None else config["kind"]
+    # The speed loop holds what the task measures: the ground speed, or the airspeed.
+    airspeed = config is not None and config["target"].get("speed_reference") == "air"
     kwargs = {"num_envs": num_envs, "craft": craft, "control_dt": control_dt}
     if name == "pid":
-        return PIDController(task=task, hydro=hydro, **kwargs)
+        return PIDController(task=task, hydro=hydro, airspeed=airspeed, **kwargs)
     if name == "lqr":
-        return LQRController(task=task, hydro=hydro, **kwargs)
+        return LQRController(task=task, hydro=hydro, airspeed=airspeed, **kwargs)
     if name == "openloop":
         return OpenLoopTakeoff(**kwargs)
     raise ValueError(f"controller: unknown baseline {name!r} (expected pid, lqr or openloop)")

@@ -68,6 +68,8 @@ class LQRController(Controller):
         schedule: design speeds, m/s (default: 38 alone, see ``SCHEDULE_SPEEDS``).
         craft, hydro: the model linearised (default: the core's).
         control_dt: the control step, s (the integrators' step).
+        airspeed: schedule on, integrate and hold the airspeed rather than the ground speed (a task
+            whose `target.speed_reference` is "air"; default False).
     """
 
     def __init__(
@@ -81,8 +83,10 @@ class LQRController(Controller):
         craft: str = DEFAULTS["craft"],
         hydro: str = DEFAULTS["hydro"],
         control_dt: float = DEFAULTS["control_dt"],
+        airspeed: bool = False,
     ) -> None:
         super().__init__(num_envs, craft=craft, control_dt=control_dt)
+        self.airspeed = airspeed
         sim = Simulator(craft=craft, hydro=hydro)
         self.designs = [_design(sim, v, height, integral) for v in sorted(schedule)]
         self.speeds = np.array([d["speed"] for d in self.designs])
@@ -124,6 +128,11 @@ class LQRController(Controller):
         s = decode(obs)
         x = np.stack([s["height"], s["u"], s["w"], s["theta"], s["q"], s["throttle"], s["elevator"]], axis=1)
         speed = s["u"] * np.cos(s["theta"]) + s["w"] * np.sin(s["theta"])
+        if self.airspeed:
+            # Through the wind: the trim's u is the air's, which differs from the ground's by
+            # about the wind along the track (airspeed - ground speed).
+            x[:, 1] += s["airspeed"] - speed
+            speed = s["airspeed"]
         gain = self._scheduled(speed, "gain")
         ref = self._scheduled(speed, "x").copy()
         ref[:, 0] = s["target_height"]

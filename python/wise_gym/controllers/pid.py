@@ -25,6 +25,8 @@ class PIDController(Controller):
         gains: overrides of the default gains (keys of ``PIDController.GAINS``).
         craft, hydro: the craft flown and its model (the trim the loops act about comes from it).
         control_dt: the control step, s (default: the core's).
+        airspeed: hold the airspeed rather than the ground speed (a task whose
+            `target.speed_reference` is "air"; default False).
     """
 
     GAINS = {
@@ -50,8 +52,10 @@ class PIDController(Controller):
         craft: str = DEFAULTS["craft"],
         hydro: str = DEFAULTS["hydro"],
         control_dt: float = DEFAULTS["control_dt"],
+        airspeed: bool = False,
     ) -> None:
         super().__init__(num_envs, craft=craft, control_dt=control_dt)
+        self.airspeed = airspeed
         if task not in ("takeoff", "ground_effect"):
             raise ValueError(f"task: expected 'takeoff' or 'ground_effect', got {task!r}")
         self.task = task
@@ -77,7 +81,7 @@ class PIDController(Controller):
         s = decode(obs)
         g = self.g
         theta, q, h = s["theta"], s["q"], s["height"]
-        speed = s["u"] * np.cos(theta) + s["w"] * np.sin(theta)
+        speed = s["airspeed"] if self.airspeed else s["u"] * np.cos(theta) + s["w"] * np.sin(theta)
         if self.task == "takeoff":
             self.rotated |= (speed >= self.rotate_speed) | (h >= LIFTOFF_HEIGHT_M)
         else:

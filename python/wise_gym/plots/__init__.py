@@ -11,6 +11,8 @@
   :func:`hydrostatic_grid`), R/W against C_v (:func:`resistance_figure`) and the PNG writers
   (:func:`write_takeoff`: ``python -m wise_gym plot``).
 - :mod:`.frames`: :func:`takeoff_frames` tiles rendered frames of a take-off (needs pygame).
+- :mod:`.sea_state`: :func:`sea_state_figure`, success rate and main error against sea state per
+  controller, from a harness sweep (``python -m wise_gym plot sea-state``).
 
 Importing this package needs neither matplotlib nor pygame; making a figure without matplotlib (or
 frames without pygame) raises ``gymnasium.error.DependencyNotInstalled``
@@ -43,6 +45,7 @@ from .history import (
     rollout_history,
     takeoff_history,
 )
+from .sea_state import sea_state_figure, write_sea_state
 
 __all__ = [
     "PITCHES_DEG",
@@ -57,11 +60,13 @@ __all__ = [
     "rollout_history",
     "save",
     "save_image",
+    "sea_state_figure",
     "takeoff_frames",
     "takeoff_history",
     "time_history_figures",
     "time_history_grid",
     "write_hydrostatics",
     "write_readme_figures",
+    "write_sea_state",
     "write_takeoff",
 ]

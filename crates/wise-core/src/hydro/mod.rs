@@ -20,7 +20,7 @@ use crate::environment::Environment;
 use crate::error::WiseError;
 use crate::smooth::smoothstep;
 use crate::state::{StateVector, H, Q, THETA, U, W};
-use crate::weather::{relative_to_tangent_plane, station, Local};
+use crate::weather::{hull_water_plane, relative_to_plane, Local};
 use friction::schoenherr_cf;
 use hydrostatics::Immersion;
 use planing::{
@@ -254,7 +254,7 @@ pub fn hydro_forces(craft: &Craft, env: &Environment, method: HydroMethod, s: &S
 
 /// The water forces on `craft` in state `s` (sinθ, cosθ given) over the sea `local` sees:
 /// over calm water [`hydro_forces_sc`]; over waves the `strip` hull meets the surface
-/// section by section, the others the plane tangent to it at the step
+/// section by section, the others the sea's mean plane under the keel
 /// ([`crate::weather`] explains both).
 #[inline]
 pub fn hydro_forces_in(
@@ -272,24 +272,9 @@ pub fn hydro_forces_in(
     if method == HydroMethod::Strip {
         return strip::strip_forces(craft, env, s, st, ct, &strip::WaveSurface { sea, t: local.t }).0;
     }
-    let (r, sr, cr) = seen_from_the_step_plane(craft, s, st, ct, sea, local.t);
+    let (plane, xr) = hull_water_plane(craft, s, st, ct, local).expect("a sea");
+    let (r, sr, cr) = relative_to_plane(s, st, ct, &plane, xr);
     hydro_forces_sc(craft, env, method, &r, sr, cr)
-}
-
-/// The state seen from the plane tangent to `sea` at the step's Earth station at `t` s, with
-/// sin and cos of the trim from it (what the `planing` and `hydrostatic` hulls meet).
-#[inline]
-fn seen_from_the_step_plane(
-    craft: &Craft,
-    s: &StateVector,
-    st: f64,
-    ct: f64,
-    sea: &crate::sea::Sea,
-    t: f64,
-) -> (StateVector, f64, f64) {
-    let hull = &craft.hull;
-    let xr = station(s, hull.step_x, hull.step_z, st, ct);
-    relative_to_tangent_plane(s, st, ct, sea, xr, t)
 }
 
 /// As [`hydro_forces`], with sinθ and cosθ of the state given.

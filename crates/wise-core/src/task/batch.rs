@@ -4,7 +4,8 @@ use serde::{Deserialize, Serialize};
 
 use super::config::{StartConfig, TaskConfig};
 use super::episode::{Episode, Reason, EPISODE_NAMES, TERM_NAMES};
-use super::observation::{observe, OBS_DIM};
+use super::observation::{physical_in, scaled, OBS_DIM};
+use super::sensors::{Instruments, SENSED};
 use crate::batch::{craft_rng, BatchConfig, BatchEngine, CraftMut, EngineSnapshot, Interrupt};
 use crate::dynamics::Model;
 use crate::error::{Result, WiseError};
@@ -88,6 +89,8 @@ impl Default for CraftOutput {
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
 struct TaskCraft {
     episode: Episode,
+    /// Its sensors' delay line (empty without `[sensors]`).
+    instruments: Instruments,
     /// NEXT_STEP: the episode ended on the previous step.
     pending_reset: bool,
     /// What its last step or reset produced.
@@ -110,6 +113,7 @@ pub struct TaskBatch {
     start: StartConfig,
     autoreset: AutoReset,
     fallback: StateVector,
+    sensing: Sensing,
     crafts: Vec<TaskCraft>,
 }
 
@@ -134,20 +138,59 @@ pub fn controls_to_action(model: &Model, c: &Controls) -> [f64; 2] {
     ]
 }
 
+/// What the sensors of a task add: noise deviations per sensed entry and the latency, steps
+/// (`None`: the observation is exact).
+type Sensing = Option<([f64; SENSED], usize)>;
+
+/// The observation of a craft at `s` in `local`, through the sensors when the task has them
+/// (`reset`: a new episode's first).
+#[allow(clippy::too_many_arguments)]
+fn observation<R: rand::Rng + ?Sized>(
+    model: &Model,
+    s: &StateVector,
+    local: &crate::weather::Local<'_>,
+    ep: &Episode,
+    time_fraction: f64,
+    sensing: &Sensing,
+    instruments: &mut Instruments,
+    reset: bool,
+    rng: &mut R,
+) -> [f64; OBS_DIM] {
+    let raw = physical_in(model, s, local, ep.target_height, time_fraction);
+    match sensing {
+        None => scaled(&raw),
+        Some((dev, latency)) if reset => instruments.reset(dev, *latency, &raw, rng),
+        Some((dev, latency)) => instruments.read(dev, *latency, &raw, rng),
+    }
+}
+
 /// Start a new episode for `craft` and report its first observation.
 fn restart(
     mut craft: CraftMut<'_>,
     tc: &mut TaskCraft,
     model: &Model,
-    (cfg, start): (&TaskConfig, &StartConfig),
+    (cfg, start, sensing): (&TaskConfig, &StartConfig, &Sensing),
     fallback: &StateVector,
 ) {
     *craft.state = tc.episode.start(model, cfg, start, fallback, craft.rng);
     *craft.faulted = false;
     craft.new_weather(model);
+    let local = craft.weather.local(0.0);
+    tc.episode.start_in(model, cfg, craft.state, &local);
     tc.pending_reset = false;
+    let obs = observation(
+        model,
+        craft.state,
+        &local,
+        &tc.episode,
+        0.0,
+        sensing,
+        &mut tc.instruments,
+        true,
+        craft.rng,
+    );
     tc.out = CraftOutput {
-        obs: observe(model, craft.state, tc.episode.target_height, 0.0),
+        obs,
         reset: true,
         potential: tc.episode.potential,
         ..CraftOutput::default()
@@ -159,7 +202,8 @@ impl TaskBatch {
     /// (`config.seed` seeds the craft's streams as in the engine; `reset` may reseed each).
     pub fn new(model: Model, cfg: TaskConfig, config: BatchConfig, autoreset: AutoReset) -> Result<Self> {
         cfg.validate()?;
-        let engine = BatchEngine::named(model, config, "num_envs")?;
+        let mut engine = BatchEngine::named(model, config, "num_envs")?;
+        engine.set_weather(Some(cfg.weather()))?;
         let model = engine.model();
         // The trimmed state at the middle of the start box: a fallback for a draw that does
         // not trim (and a check that the task can start at all).
@@ -168,8 +212,10 @@ impl TaskBatch {
             None => model.craft.rest_state(),
         };
         let n = engine.len();
+        let sensing = cfg.sensors.as_ref().map(|c| (c.deviations(), c.latency_steps));
         Ok(TaskBatch {
             engine,
+            sensing,
             start: cfg.start.clone(),
             cfg,
             autoreset,
@@ -272,7 +318,7 @@ impl TaskBatch {
             .map(|i| (mask.is_none_or(|m| m[i]), seeds.and_then(|s| s[i])))
             .collect();
         let model = self.engine.model().clone();
-        let (task, fallback) = ((&self.cfg, &self.start), &self.fallback);
+        let (task, fallback) = ((&self.cfg, &self.start, &self.sensing), &self.fallback);
         self.engine
             .for_each_craft(&mut self.crafts, &plan, |craft, tc, &(chosen, seed)| {
                 if chosen {
@@ -307,21 +353,33 @@ impl TaskBatch {
             ));
         }
         let model = self.engine.model().clone();
-        let (cfg, start, fallback) = (&self.cfg, &self.start, &self.fallback);
+        let (cfg, start, fallback, sensing) = (&self.cfg, &self.start, &self.fallback, &self.sensing);
         let (dt, sub, mode) = (self.engine.config().dt, self.engine.config().substeps, self.autoreset);
         let limit = cfg.time_limit_s;
         let work = |mut craft: CraftMut<'_>, tc: &mut TaskCraft, a: &[f64; 2]| {
             if mode == AutoReset::NextStep && tc.pending_reset {
-                restart(craft, tc, &model, (cfg, start), fallback);
+                restart(craft, tc, &model, (cfg, start, sensing), fallback);
                 return;
             }
             let c = action_to_controls(&model, *a);
             craft.advance(&model, &c, dt, sub);
             let ep = &mut tc.episode;
+            let local = craft.weather.local(0.0);
             let (terms, terminated, truncated, reason) =
-                ep.step(&model, cfg, craft.state, *a, dt * sub as f64, *craft.faulted);
+                ep.step_in(&model, cfg, craft.state, &local, *a, dt * sub as f64, *craft.faulted);
             let done = terminated || truncated;
-            let obs = observe(&model, craft.state, ep.target_height, (ep.t / limit).min(1.0));
+            let tf = (ep.t / limit).min(1.0);
+            let obs = observation(
+                &model,
+                craft.state,
+                &local,
+                ep,
+                tf,
+                sensing,
+                &mut tc.instruments,
+                false,
+                craft.rng,
+            );
             tc.out = CraftOutput {
                 obs,
                 reward: terms.total(),
@@ -347,7 +405,19 @@ impl TaskBatch {
                         *craft.state = ep.start(&model, cfg, start, fallback, craft.rng);
                         *craft.faulted = false;
                         craft.new_weather(&model);
-                        tc.out.obs = observe(&model, craft.state, ep.target_height, 0.0);
+                        let local = craft.weather.local(0.0);
+                        ep.start_in(&model, cfg, craft.state, &local);
+                        tc.out.obs = observation(
+                            &model,
+                            craft.state,
+                            &local,
+                            ep,
+                            0.0,
+                            sensing,
+                            &mut tc.instruments,
+                            true,
+                            craft.rng,
+                        );
                         tc.out.reset = true;
                         tc.out.potential = ep.potential;
                     }

@@ -5,7 +5,9 @@
 
 use serde::{Deserialize, Deserializer, Serialize};
 
+use super::sensors::SensorConfig;
 use crate::error::{Result, WiseError};
+use crate::weather::{SeaSpec, WeatherConfig, WindSpec};
 
 /// Which task.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -47,6 +49,15 @@ pub struct TaskConfig {
     pub success: SuccessConfig,
     /// Reward terms.
     pub rewards: RewardConfig,
+    /// The sea each episode draws its own from (`[sea]`, [`SeaSpec`]); absent: flat calm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sea: Option<SeaSpec>,
+    /// The wind each episode draws its own from (`[wind]`, [`WindSpec`]); absent: still air.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind: Option<WindSpec>,
+    /// Noise and latency of the observation (`[sensors]`, [`SensorConfig`]); absent: exact.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<SensorConfig>,
 }
 
 /// Start distribution: uniform in [lo, hi] for each range, uniform in [−a, a] for each amplitude.
@@ -87,6 +98,27 @@ pub struct TargetConfig {
     /// Absent (v0), the band is `height_range_m` itself and the target its middle.
     #[serde(default)]
     pub height_tolerance_m: Option<f64>,
+    /// The speed that `speed_ms` and the `speed_error` term measure: `"ground"` (dx/dt; default)
+    /// or `"air"` (the airspeed at the wing, through the wind: what a craft in wind holds).
+    #[serde(default, skip_serializing_if = "SpeedReference::is_ground")]
+    pub speed_reference: SpeedReference,
+}
+
+/// What a target speed is measured against.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpeedReference {
+    /// The ground speed dx/dt.
+    #[default]
+    Ground,
+    /// The airspeed at the wing.
+    Air,
+}
+
+impl SpeedReference {
+    fn is_ground(&self) -> bool {
+        *self == SpeedReference::Ground
+    }
 }
 
 /// Failure limits (an episode terminates when one is crossed).
@@ -440,7 +472,21 @@ impl TaskConfig {
                 c.value(&format!("{name}.per_second_left"), b.per_second_left, 0.0, 1e6);
             }
         }
+        if let Err(e) = self.weather().validate() {
+            c.errors.push(e);
+        }
+        if let Some(Err(e)) = self.sensors.as_ref().map(SensorConfig::validate) {
+            c.errors.push(e);
+        }
         c.errors.into_iter().next().map_or(Ok(()), |e| Err(e.task()))
+    }
+
+    /// The weather of its episodes: its `[sea]` and `[wind]` (both absent: calm).
+    pub fn weather(&self) -> WeatherConfig {
+        WeatherConfig {
+            sea: self.sea,
+            wind: self.wind,
+        }
     }
 
     /// Parse and validate TOML text; `source` names it in errors.
@@ -490,7 +536,7 @@ pub struct ShippedTask {
 }
 
 /// The task files shipped with the library.
-pub const SHIPPED: [ShippedTask; 3] = [
+pub const SHIPPED: [ShippedTask; 5] = [
     ShippedTask {
         name: "takeoff",
         env_id: "WiSE-TakeOff-v0",
@@ -505,6 +551,16 @@ pub const SHIPPED: [ShippedTask; 3] = [
         name: "ground_effect",
         env_id: "WiSE-GroundEffect-v0",
         text: include_str!("../../tasks/ground_effect.toml"),
+    },
+    ShippedTask {
+        name: "takeoff_rough",
+        env_id: "WiSE-TakeOffRough-v0",
+        text: include_str!("../../tasks/takeoff_rough.toml"),
+    },
+    ShippedTask {
+        name: "ground_effect_rough",
+        env_id: "WiSE-GroundEffectRough-v0",
+        text: include_str!("../../tasks/ground_effect_rough.toml"),
     },
 ];
 

@@ -4,10 +4,11 @@ use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
-use super::config::{StartConfig, TaskConfig, TaskKind};
-use super::observation::hull_clearance;
+use super::config::{SpeedReference, StartConfig, TaskConfig, TaskKind};
+use super::observation::{hull_clearance_in, hull_water_line};
 use crate::dynamics::Model;
-use crate::state::{earth_velocity, StateVector, H, Q, THETA, U, X};
+use crate::state::{earth_velocity, StateVector, H, Q, THETA, U, W, X};
+use crate::weather::{air_relative_velocity, Local};
 
 /// Why an episode ended (0: it did not).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -201,8 +202,27 @@ impl Episode {
         s
     }
 
-    /// Φ(s), the progress potential of the task.
+    /// The start in the weather drawn for the episode (after [`Episode::start`]): a trimmed
+    /// start (ground effect) keeps its trim airspeed and angle of attack in the mean wind at the
+    /// wing's height, so its velocity over the ground is the trim's plus the wind's (the gust
+    /// and turbulence are the disturbance); then Φ of the start again.
+    pub fn start_in(&mut self, model: &Model, cfg: &TaskConfig, s: &mut StateVector, local: &Local<'_>) {
+        if cfg.trimmed_start().is_some() && local.wind.is_some() {
+            let (st, ct) = s[THETA].sin_cos();
+            let vh = local.mean_wind(model.craft.wing_height_sc(s[H], st, ct));
+            s[U] += vh * ct;
+            s[W] += vh * st;
+        }
+        self.potential = self.potential_in(model, cfg, s, local);
+    }
+
+    /// Φ(s), the progress potential of the task, over calm water.
     pub fn potential_of(&self, model: &Model, cfg: &TaskConfig, s: &StateVector) -> f64 {
+        self.potential_in(model, cfg, s, &Local::CALM)
+    }
+
+    /// Φ(s) in the weather `local` sees (the hull's clearance is over the local surface).
+    pub fn potential_in(&self, model: &Model, cfg: &TaskConfig, s: &StateVector, local: &Local<'_>) -> f64 {
         let sh = &cfg.rewards.shaping;
         // No potential (the take-off v1): nothing to evaluate, in particular no second hull
         // clearance per step.
@@ -218,7 +238,7 @@ impl Episode {
                     // v1: nothing while the hull is wet (planing high on the hump is no
                     // progress); once clear, full at the target, falling off linearly over
                     // the target's height above the float.
-                    Some(_) if hull_clearance(model, s) <= 0.0 => 0.0,
+                    Some(_) if hull_clearance_in(model, s, local) <= 0.0 => 0.0,
                     Some(_) => {
                         let rise = (self.target_height - h_f).max(1e-6);
                         (1.0 - (s[H] - self.target_height).abs() / rise).clamp(0.0, 1.0)
@@ -238,8 +258,8 @@ impl Episode {
         }
     }
 
-    /// Score the control step that led to `s` (after `dt` s) under `action`: the reward
-    /// terms, whether it terminated or was truncated, and why.
+    /// Score the control step that led to `s` (after `dt` s) under `action` over calm water:
+    /// the reward terms, whether it terminated or was truncated, and why.
     pub fn step(
         &mut self,
         model: &Model,
@@ -249,14 +269,43 @@ impl Episode {
         dt: f64,
         faulted: bool,
     ) -> (RewardTerms, bool, bool, Reason) {
+        self.step_in(model, cfg, s, &Local::CALM, action, dt, faulted)
+    }
+
+    /// [`Episode::step`] in the weather `local` sees. The water is the local surface: the hull
+    /// is in it when a keel corner is below the surface ([`hull_clearance_in`]); the nose dive
+    /// and the impact's sink rate are the trim from, and the sink into, the water line under
+    /// the hull ([`hull_water_line`]); the wing's height out of ground effect is over
+    /// the sea's mean under its chord. Heights, targets and speeds stay in the Earth frame.
+    #[allow(clippy::too_many_arguments)]
+    pub fn step_in(
+        &mut self,
+        model: &Model,
+        cfg: &TaskConfig,
+        s: &StateVector,
+        local: &Local<'_>,
+        action: [f64; 2],
+        dt: f64,
+        faulted: bool,
+    ) -> (RewardTerms, bool, bool, Reason) {
         self.t += dt;
         self.steps += 1;
         let lim = &cfg.limits;
         let r = &cfg.rewards;
+        let craft = &*model.craft;
         let (v, climb) = earth_velocity(s);
-        let in_water = hull_clearance(model, s) < 0.0;
-        let wing_over_span = model.craft.wing_height(s[H], s[THETA]) / model.craft.span();
-        let (theta, q) = (s[THETA], s[Q]);
+        let in_water = hull_clearance_in(model, s, local) < 0.0;
+        let (st, ct) = s[THETA].sin_cos();
+        let wing_height_mean = craft.wing_height_sc(s[H], st, ct);
+        let wing_height = wing_height_mean - local.elevation_under_wing(craft, s[X], st, ct);
+        let wing_over_span = wing_height / craft.span();
+        let q = s[Q];
+        // Trim and sink rate against the water the hull meets.
+        let (trim, sink_climb) = match hull_water_line(model, s, local) {
+            None => (s[THETA], climb),
+            Some((slope, w_water)) => (s[THETA] - slope, climb - w_water),
+        };
+        let theta = s[THETA];
         if cfg.kind == TaskKind::Takeoff && self.liftoff.is_none() && s[H] >= LIFTOFF_HEIGHT_M {
             self.liftoff = Some((self.t, s[X]));
         }
@@ -273,11 +322,11 @@ impl Episode {
             Reason::NonFinite
         } else if theta.abs() > lim.max_pitch_deg.to_radians() {
             Reason::PitchLimit
-        } else if in_water && theta < -lim.nose_dive_pitch_deg.to_radians() {
+        } else if in_water && trim < -lim.nose_dive_pitch_deg.to_radians() {
             Reason::NoseDive
         } else if in_water && v > lim.porpoising_min_speed_ms && q.abs() > lim.porpoising_rate_dps.to_radians() {
             Reason::Porpoising
-        } else if in_water && flying && climb < -lim.impact_sink_rate_ms {
+        } else if in_water && flying && sink_climb < -lim.impact_sink_rate_ms {
             Reason::WaterImpact
         } else if wing_over_span > lim.max_wing_height_over_span {
             Reason::LeftGroundEffect
@@ -320,7 +369,14 @@ impl Episode {
             terms.height_error = p.over(err, dt);
         }
         if let Some(p) = &r.speed_error {
-            terms.speed_error = p.over(v - cfg.target.speed_ms, dt);
+            let speed = match cfg.target.speed_reference {
+                SpeedReference::Ground => v,
+                SpeedReference::Air => {
+                    let (ua, wa) = air_relative_velocity(s, st, ct, model.env.head_wind, local, wing_height_mean);
+                    (ua * ua + wa * wa).sqrt()
+                }
+            };
+            terms.speed_error = p.over(speed - cfg.target.speed_ms, dt);
         }
         if let Some(p) = &r.pitch_rate {
             terms.pitch_rate = p.over(q, dt);
@@ -348,7 +404,7 @@ impl Episode {
         let phi = if terminated {
             0.0
         } else {
-            self.potential_of(model, cfg, s)
+            self.potential_in(model, cfg, s, local)
         };
         terms.shaping = cfg.shaping_gamma * phi - self.potential;
         self.potential = phi;

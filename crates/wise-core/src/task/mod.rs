@@ -6,6 +6,7 @@ pub mod batch;
 pub mod config;
 pub mod episode;
 pub mod observation;
+pub mod sensors;
 
 pub use batch::{
     action_to_controls, controls_to_action, AutoReset, CraftOutput, TaskBatch, TaskSnapshot, REASON_NAMES,

@@ -18,3 +18,13 @@ pub fn wise18() -> Arc<Craft> {
 pub fn model(hydro: HydroMethod) -> Model {
     Model::new(wise18(), Environment::default(), hydro)
 }
+
+/// Composite Simpson over [a, b] with n (even) intervals.
+pub fn simpson(f: impl Fn(f64) -> f64, a: f64, b: f64, n: usize) -> f64 {
+    let h = (b - a) / n as f64;
+    let mut s = f(a) + f(b);
+    for i in 1..n {
+        s += f(a + i as f64 * h) * if i % 2 == 1 { 4.0 } else { 2.0 };
+    }
+    s * h / 3.0
+}
