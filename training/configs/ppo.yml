@@ -26,6 +26,25 @@ WiSE-GroundEffect-v0:
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
   eval_every: !!float 5e5
 
+WiSE-GroundEffectRough-v0:
+  n_envs: 256
+  n_timesteps: !!float 5e6
+  # From scratch (the LQR, thrown by the sensors' delay, is no teacher here): the ground-effect
+  # task's hyperparameters without imitation.
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 64
+  batch_size: 4096
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  max_grad_norm: 0.5
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
+  eval_every: !!float 1e6
+
 WiSE-TakeOff-v0:
   n_envs: 256
   n_timesteps: !!float 2e6
