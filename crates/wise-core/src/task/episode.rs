@@ -5,7 +5,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use super::config::{SpeedReference, StartConfig, TaskConfig, TaskKind};
-use super::observation::{hull_clearance_in, hull_water_line};
+use super::observation::{clearance_sc, hull_clearance_in, hull_water_line};
 use crate::dynamics::Model;
 use crate::state::{earth_velocity, StateVector, H, Q, THETA, U, W, X};
 use crate::weather::{air_relative_velocity, Local};
@@ -294,14 +294,14 @@ impl Episode {
         let r = &cfg.rewards;
         let craft = &*model.craft;
         let (v, climb) = earth_velocity(s);
-        let in_water = hull_clearance_in(model, s, local) < 0.0;
         let (st, ct) = s[THETA].sin_cos();
+        let in_water = clearance_sc(model, s, st, ct, local) < 0.0;
         let wing_height_mean = craft.wing_height_sc(s[H], st, ct);
         let wing_height = wing_height_mean - local.elevation_under_wing(craft, s[X], st, ct);
         let wing_over_span = wing_height / craft.span();
         let q = s[Q];
         // Trim and sink rate against the water the hull meets.
-        let (trim, sink_climb) = match hull_water_line(model, s, local) {
+        let (trim, sink_climb) = match hull_water_line(model, s, st, ct, local) {
             None => (s[THETA], climb),
             Some((slope, w_water)) => (s[THETA] - slope, climb - w_water),
         };

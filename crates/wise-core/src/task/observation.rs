@@ -153,8 +153,9 @@ pub fn hull_clearance_in(model: &Model, s: &StateVector, local: &Local<'_>) -> f
     clearance_sc(model, s, st, ct, local)
 }
 
+/// [`hull_clearance_in`] with sinθ and cosθ of the state given.
 #[inline]
-fn clearance_sc(model: &Model, s: &StateVector, st: f64, ct: f64, local: &Local<'_>) -> f64 {
+pub fn clearance_sc(model: &Model, s: &StateVector, st: f64, ct: f64, local: &Local<'_>) -> f64 {
     let corners = &model.craft.keel_corners;
     match local.sea {
         None => lowest_point_height(corners, s[H], st, ct),
@@ -171,8 +172,8 @@ fn clearance_sc(model: &Model, s: &StateVector, st: f64, ct: f64, local: &Local<
 /// hulls meet). A wave shorter than the hull tilts this plane little, as it tilts the hull
 /// little; the slope at one point grows with the spectrum's tail and would judge a craft at
 /// rest in a small sea as diving. `None` over calm water.
-pub fn hull_water_line(model: &Model, s: &StateVector, local: &Local<'_>) -> Option<(f64, f64)> {
-    let (st, ct) = s[THETA].sin_cos();
+/// sinθ and cosθ of the state are given.
+pub fn hull_water_line(model: &Model, s: &StateVector, st: f64, ct: f64, local: &Local<'_>) -> Option<(f64, f64)> {
     let (k, _) = hull_water_plane(&model.craft, s, st, ct, local)?;
     Some((k.slope.atan(), k.w))
 }
