@@ -116,3 +116,33 @@ def test_train_py_walks_the_curriculum_stages(tmp_path) -> None:
     stages = [line for line in result.stdout.splitlines() if "curriculum stage" in line]
     assert [s.split("curriculum stage ")[1].split(":")[0] for s in stages] == ["0", "1", "2"], stages
     assert "start None" in stages[-1] and (out / "model.zip").is_file()
+
+
+def test_train_py_hands_env_kwargs_to_the_training_env(tmp_path) -> None:
+    """RL Zoo's ``env_kwargs`` reach the native training env and its evaluations: a rough task trained
+    on the craft file's craft records it, and a bad override is refused by the core, naming the field."""
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+
+    def train(env_kwargs: str) -> subprocess.CompletedProcess:
+        config = tmp_path / "rough.yml"
+        config.write_text(
+            "WiSE-GroundEffectRough-v0:\n"
+            "  n_envs: 8\n  n_timesteps: 512\n  policy: MlpPolicy\n  normalize: true\n"
+            f"  n_steps: 64\n  batch_size: 256\n  n_epochs: 1\n  env_kwargs: {env_kwargs}\n"
+        )
+        cmd = [sys.executable, str(root / "training/train.py"), "--task", "WiSE-GroundEffectRough-v0"]
+        cmd += ["--algo", "ppo", "--config", str(config), "--out", str(tmp_path / "run")]
+        cmd += ["--eval-every", "512", "--eval-episodes", "2", "--no-progress"]
+        return subprocess.run(cmd, cwd=root, capture_output=True, text=True)
+
+    result = train("{randomize: {}, sea_state: 1}")
+    assert result.returncode == 0, result.stderr[-3000:]
+    summary = json.loads((tmp_path / "run" / "training.json").read_text())
+    assert summary["env_kwargs"] == {"randomize": {}, "sea_state": 1}
+    result = train("{randomize: {mass_factor: 9.0}}")
+    assert result.returncode != 0 and "randomize.mass_factor" in result.stderr

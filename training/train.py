@@ -4,10 +4,11 @@
         [--out models/ground_effect] [--timesteps N] [--seed 0] [--eval-episodes 64] [--no-progress]
 
 The config is a YAML file in the form RL Zoo users know: one section per task id, with ``n_envs``,
-``n_timesteps``, ``policy``, ``normalize`` (VecNormalize), ``policy_kwargs`` (a Python dict literal)
-and the algorithm's keyword arguments, plus two keys of this script's own: ``pretrain`` (start from
-imitation of a baseline, DAgger) and ``curriculum`` (start distributions by stage, set on the
-training env through ``WiseVecEnv.set_start``). The run writes TensorBoard logs, checkpoints, a periodic
+``n_timesteps``, ``policy``, ``normalize`` (VecNormalize), ``policy_kwargs`` (a Python dict literal),
+``env_kwargs`` (arguments of the environment, e.g. ``randomize: {}``) and the algorithm's keyword
+arguments, plus two keys of this script's own: ``pretrain`` (start from imitation of a baseline,
+DAgger) and ``curriculum`` (start distributions by stage, set on the training env through
+``WiseVecEnv.set_start``). The run writes TensorBoard logs, checkpoints, a periodic
 evaluation through the benchmark harness (seeds 5000+, apart from the README's suite at 10 000+),
 and finally ``model.zip`` with ``vecnormalize.pkl`` beside it and ``training.json`` (the command,
 the wall time and the last evaluation).
@@ -111,9 +112,17 @@ class Curriculum(BaseCallback):
 class HarnessEval(BaseCallback):
     """Every ``every`` steps, score the current policy with the benchmark harness."""
 
-    def __init__(self, task: str, every: int, episodes: int, normalizer: VecNormalize | None) -> None:
+    def __init__(
+        self,
+        task: str,
+        every: int,
+        episodes: int,
+        normalizer: VecNormalize | None,
+        env_kwargs: dict | None = None,
+    ) -> None:
         super().__init__()
         self.task, self.every, self.episodes, self.normalizer = task, every, episodes, normalizer
+        self.env_kwargs = env_kwargs or {}
         self.last_eval = 0
         self.history: list[dict] = []
 
@@ -123,7 +132,9 @@ class HarnessEval(BaseCallback):
         return self.model.predict(obs, deterministic=True)[0]
 
     def score(self) -> dict:
-        s = evaluate(self.task, self.policy, self.episodes, TRAINING_EVAL_SEED, name="training").row()
+        s = evaluate(
+            self.task, self.policy, self.episodes, TRAINING_EVAL_SEED, name="training", **self.env_kwargs
+        ).row()
         s["timesteps"] = int(self.num_timesteps)
         self.history.append(s)
         if getattr(self.model, "_logger", None) is not None:  # set once learning has started
@@ -265,6 +276,8 @@ def main(argv: list[str] | None = None) -> int:
     hp.pop("eval_every", None)
     pretrain = hp.pop("pretrain", None)
     curriculum = hp.pop("curriculum", None)
+    # RL Zoo's key: arguments of the environment (e.g. `randomize: {}`), for training and its evaluations.
+    env_kwargs = hp.pop("env_kwargs", None) or {}
     out = args.out or Path("models") / args.task
     out.mkdir(parents=True, exist_ok=True)
     torch_threads = (
@@ -275,7 +288,7 @@ def main(argv: list[str] | None = None) -> int:
     torch.set_num_threads(torch_threads)
     print(f"torch threads: {torch_threads}", flush=True)
 
-    env = VecMonitor(WiseVecEnv(args.task, num_envs=n_envs, num_threads=args.threads))
+    env = VecMonitor(WiseVecEnv(args.task, num_envs=n_envs, num_threads=args.threads, **env_kwargs))
     norm = None
     if normalize:
         env = norm = VecNormalize(env, norm_obs=True, norm_reward=True, gamma=hp.get("gamma", 0.99))
@@ -283,7 +296,7 @@ def main(argv: list[str] | None = None) -> int:
     model = ALGOS[args.algo](
         policy, env, seed=args.seed, device="cpu", tensorboard_log=str(out / "tb"), verbose=0, **hp
     )
-    harness = HarnessEval(args.task, eval_every, args.eval_episodes, norm)
+    harness = HarnessEval(args.task, eval_every, args.eval_episodes, norm, env_kwargs)
     checkpoints = CheckpointCallback(
         save_freq=max(eval_every // n_envs, 1),
         save_path=str(out / "checkpoints"),
@@ -326,6 +339,7 @@ def main(argv: list[str] | None = None) -> int:
         "torch_threads": torch_threads,
         "config": str(args.config),
         "hyperparameters": {k: repr(v) for k, v in hp.items()},
+        "env_kwargs": env_kwargs,
         "pretraining": pretrained,
         "eval_seed": TRAINING_EVAL_SEED,
         "final_training_eval": final,

@@ -65,10 +65,13 @@ def _write_plots(plots, args: argparse.Namespace) -> int:
         Path(out).mkdir(parents=True, exist_ok=True)
         paths = [plots.save_image(image, Path(out) / f"takeoff_frames_{args.hydro}.png")]
     elif args.what == "sea-state":
+        from ._core import TASK_IDS, task_config
         from .benchmark import sea_state_markdown, sea_state_sweep
 
+        # By default every shipped task with a sea of its own (the rough tasks, the landing).
+        rough = [env_id for env_id, name in TASK_IDS.items() if task_config(name).get("sea") is not None]
         rows = sea_state_sweep(
-            list(args.task or ["WiSE-TakeOffRough-v0", "WiSE-GroundEffectRough-v0"]),
+            list(args.task or rough),
             list(args.controller or ["pid", "lqr"]),
             list(range(4)),
             episodes=args.episodes,
@@ -166,7 +169,11 @@ def main(argv: list[str] | None = None) -> int:
         "hydrostatics: Figs. 5-7; frames: rendered take-off frames; readme: the README's pictures; "
         "sea-state: success and main error against sea state per controller (a harness sweep)",
     )
-    p.add_argument("--task", action="append", help="sea-state: a task id (repeat; default: the rough tasks)")
+    p.add_argument(
+        "--task",
+        action="append",
+        help="sea-state: a task id (repeat; default: every shipped task with a [sea])",
+    )
     p.add_argument(
         "--controller", action="append", help="sea-state: a baseline or model.zip (default: pid, lqr)"
     )

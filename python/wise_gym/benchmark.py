@@ -64,6 +64,9 @@ class Score:
     wet_time_s: float = math.nan
     #: Mean time to success over the successful episodes, s (NaN if none succeeded).
     success_time_s: float = math.nan
+    #: Landing: mean sink rate at touchdown, m/s, and mean pitch at touchdown, deg (NaN otherwise).
+    touchdown_sink_ms: float = math.nan
+    touchdown_pitch_deg: float = math.nan
 
     def row(self) -> dict[str, Any]:
         return asdict(self)
@@ -201,7 +204,21 @@ def evaluate(
     done = np.zeros(episodes, dtype=bool)
     stats = {
         k: np.full(episodes, np.nan)
-        for k in ("success", "reason", "ret", "lt", "lx", "rmse", "pitch", "eff", "wet", "wet_s", "len")
+        for k in (
+            "success",
+            "reason",
+            "ret",
+            "lt",
+            "lx",
+            "rmse",
+            "pitch",
+            "eff",
+            "wet",
+            "wet_s",
+            "len",
+            "td_sink",
+            "td_pitch",
+        )
     }
     max_steps = env._batch.max_episode_steps + 1
     bar = None
@@ -225,6 +242,8 @@ def evaluate(
                 ("wet", "ep_touched_water"),
                 ("wet_s", "ep_wet_time"),
                 ("len", "ep_length"),
+                ("td_sink", "ep_touchdown_sink_rate"),
+                ("td_pitch", "ep_touchdown_pitch_deg"),
             ]:
                 stats[key][ended] = info[field][ended]
             done |= ended
@@ -256,6 +275,8 @@ def evaluate(
         water_contact_rate=float(np.nansum(stats["wet"]) / episodes),
         wet_time_s=mean(stats["wet_s"]),
         success_time_s=mean(np.where(stats["success"] == 1, stats["len"] * dt, np.nan)),
+        touchdown_sink_ms=mean(stats["td_sink"]),
+        touchdown_pitch_deg=mean(stats["td_pitch"]),
     )
 
 
@@ -273,6 +294,7 @@ COLUMNS = [
     ("water_contact_rate", "touched water", "{:.1%}"),
     ("wet_time_s", "time on the water (s)", "{:.1f}"),
     ("success_time_s", "time to success (s)", "{:.1f}"),
+    ("touchdown_sink_ms", "touchdown sink (m/s)", "{:.2f}"),
     ("mean_return", "mean return", "{:.1f}"),
 ]
 
@@ -294,6 +316,7 @@ def markdown(scores: list[Score]) -> str:
 MAIN_ERROR = {
     "ground_effect": ("height_rmse_m", "height RMSE (m)"),
     "takeoff": ("success_time_s", "time to success (s)"),
+    "landing": ("touchdown_sink_ms", "touchdown sink (m/s)"),
 }
 
 

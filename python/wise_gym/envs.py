@@ -152,7 +152,7 @@ class _Config:
         dt: float,
         substeps: int,
         num_threads: int | None,
-        weather: dict[str, Any] | None = None,
+        overrides: dict[str, Any] | None = None,
     ) -> None:
         self.kwargs = {
             "task": task,
@@ -161,7 +161,7 @@ class _Config:
             "dt": dt,
             "substeps": substeps,
             "num_threads": num_threads,
-            **(weather or {}),
+            **(overrides or {}),
         }
 
     def batch(self, num_envs: int, autoreset_mode: str) -> TaskBatch:
@@ -172,21 +172,26 @@ class _Config:
 _OPTIONS = ("start", "reset_mask")
 
 
-def _weather(sea: Any, sea_state: Any, wind: Any) -> dict[str, Any]:
-    """The weather overrides given (the core reads and checks them; None keeps the task file's)."""
-    given = {"sea": sea, "sea_state": sea_state, "wind": wind}
+def _overrides(sea: Any, sea_state: Any, wind: Any, randomize: Any) -> dict[str, Any]:
+    """The task-file overrides given (the core reads and checks them; None keeps the task file's)."""
+    given = {"sea": sea, "sea_state": sea_state, "wind": wind, "randomize": randomize}
     return {k: v for k, v in given.items() if v is not None}
 
 
-def _weather_info(batch: TaskBatch, reset: np.ndarray) -> dict[str, np.ndarray]:
-    """What each reset drew of its weather (only for a task with weather): ``sea_hs_m`` (H_s of
-    the craft's sea realisation, m) and ``wind_w20_ms`` (its mean wind at 20 ft, m/s)."""
-    if batch.sea is None and batch.wind is None:
-        return {}
-    w = batch.weather()
+def _draw_info(batch: TaskBatch, reset: np.ndarray) -> dict[str, np.ndarray]:
+    """What each reset drew, with Gymnasium's ``_key`` masks: for a task with weather
+    ``sea_hs_m`` (H_s of the craft's sea realisation, m) and ``wind_w20_ms`` (its mean wind at
+    20 ft, m/s); for a task with ``[randomize]`` the craft's variation (``batch.variation()``:
+    ``mass_factor``, ``cg_shift_m``, ...)."""
+    columns: dict[str, np.ndarray] = {}
+    if batch.sea is not None or batch.wind is not None:
+        w = batch.weather()
+        columns.update({"sea_hs_m": w["hs_m"], "wind_w20_ms": w["w20_ms"]})
+    if batch.randomize is not None:
+        columns.update(batch.variation())
     out: dict[str, np.ndarray] = {}
-    for key, col in (("sea_hs_m", "hs_m"), ("wind_w20_ms", "w20_ms")):
-        out[key] = np.where(reset, w[col], 0.0)
+    for key, col in columns.items():
+        out[key] = np.where(reset, col, 0.0)
         out[f"_{key}"] = reset.copy()
     return out
 
@@ -272,6 +277,10 @@ class WiseEnv(_OnTaskBatch, gym.Env):
             a number or a ``[low, high]`` range) on the task's wind (or on a head wind with
             Dryden turbulence). The reset's info reports each episode's draw (``sea_hs_m``,
             ``wind_w20_ms``) when the task has weather.
+        randomize: the ``[randomize]`` section replaced by this dict (ranges of ``mass_factor``,
+            ``cg_shift_m``, ``iyy_factor``, ``power_factor``, ``aero_factor``, ``hydro_factor``;
+            ``{}`` or ``False``: the craft file's craft); None keeps the task file's. The reset's
+            info reports each episode's craft under the same keys when the task randomises it.
 
     ``snapshot()`` returns the whole state of the episode as bytes (physics, actuators, random
     stream, episode bookkeeping); ``restore(data)`` puts it back, and stepping on is bit-identical.
@@ -293,10 +302,11 @@ class WiseEnv(_OnTaskBatch, gym.Env):
         sea: dict[str, Any] | None = None,
         sea_state: int | list[int] | None = None,
         wind: float | list[float] | dict[str, Any] | None = None,
+        randomize: dict[str, Any] | bool | None = None,
     ) -> None:
         _check_render_mode(render_mode)
-        weather = _weather(sea, sea_state, wind)
-        self._config = _Config(task, craft, hydro, dt, substeps, num_threads, weather)
+        overrides = _overrides(sea, sea_state, wind, randomize)
+        self._config = _Config(task, craft, hydro, dt, substeps, num_threads, overrides)
         self.render_mode = render_mode
         self._batch = self._config.batch(1, "disabled")
         self.observation_space = observation_space(len(self._batch.obs_names))
@@ -326,9 +336,7 @@ class WiseEnv(_OnTaskBatch, gym.Env):
             if self.render_mode == "human":
                 self.render()
         info = {"potential": float(out["potential"][0])}
-        info.update(
-            {k: float(v[0]) for k, v in _weather_info(self._batch, out["reset"]).items() if k[0] != "_"}
-        )
+        info.update({k: float(v[0]) for k, v in _draw_info(self._batch, out["reset"]).items() if k[0] != "_"})
         return out["obs"][0].copy(), info
 
     def step(self, action):
@@ -422,6 +430,7 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
             for the one craft ``render_craft``: ``render()`` returns its frame (not a tuple of all).
         render_craft: index of the craft that is drawn (default 0).
         sea, sea_state, wind: the weather, as for :class:`WiseEnv` (each craft draws its own).
+        randomize: the craft's variation ranges, as for :class:`WiseEnv` (each craft draws its own).
 
     Seeds (``reset(seed=...)``): an integer ``s`` seeds craft i with ``s + i`` (all must lie in
     [0, 2**64)); a sequence of ``num_envs`` integers or ``None`` seeds each craft (``None``: it keeps
@@ -450,12 +459,14 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
         sea: dict[str, Any] | None = None,
         sea_state: int | list[int] | None = None,
         wind: float | list[float] | dict[str, Any] | None = None,
+        randomize: dict[str, Any] | bool | None = None,
     ) -> None:
         mode = _mode(autoreset_mode)
         _check_render_mode(render_mode)
         if not _is_int(num_envs):
             raise InvalidArgumentError(f"invalid argument `num_envs`: expected an integer, got {num_envs!r}")
-        self._config = _Config(task, craft, hydro, dt, substeps, num_threads, _weather(sea, sea_state, wind))
+        overrides = _overrides(sea, sea_state, wind, randomize)
+        self._config = _Config(task, craft, hydro, dt, substeps, num_threads, overrides)
         # The core checks num_envs (and every other argument) first.
         self._batch = self._config.batch(int(num_envs), mode.value)
         if not _is_int(render_craft) or not 0 <= render_craft < num_envs:
@@ -516,7 +527,7 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
             if self.render_mode == "human":
                 self.render()
         info = {"potential": np.where(reset, out["potential"], 0.0), "_potential": reset}
-        return obs, {**info, **_weather_info(self._batch, reset)}
+        return obs, {**info, **_draw_info(self._batch, reset)}
 
     def step(self, actions):
         if not self._started:

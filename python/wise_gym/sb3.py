@@ -22,8 +22,8 @@ from .envs import (
     _check_render_mode,
     _Config,
     _entropy_seeds,
+    _overrides,
     _View,
-    _weather,
     action_space,
     observation_space,
     seed_list,
@@ -167,6 +167,7 @@ class WiseVecEnv(VecEnv):
             ``render_craft``: what SB3's ``VecVideoRecorder`` records) or ``"human"``.
         render_craft: the craft drawn (default 0).
         sea, sea_state, wind: the weather, as for ``wise_gym.envs.WiseEnv``.
+        randomize: the craft's variation ranges, as for ``wise_gym.envs.WiseEnv``.
     """
 
     def __init__(
@@ -183,11 +184,12 @@ class WiseVecEnv(VecEnv):
         sea: dict[str, Any] | None = None,
         sea_state: int | list[int] | None = None,
         wind: float | list[float] | dict[str, Any] | None = None,
+        randomize: dict[str, Any] | bool | None = None,
     ) -> None:
         _check_render_mode(render_mode)
         task_file = TASKS.get(task, task)
-        weather = _weather(sea, sea_state, wind)
-        self._config = _Config(task_file, craft, hydro, dt, substeps, num_threads, weather)
+        overrides = _overrides(sea, sea_state, wind, randomize)
+        self._config = _Config(task_file, craft, hydro, dt, substeps, num_threads, overrides)
         self._batch = self._config.batch(num_envs, "same_step")
         if not 0 <= int(render_craft) < num_envs:
             raise InvalidArgumentError(

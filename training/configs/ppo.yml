@@ -30,7 +30,12 @@ WiSE-GroundEffectRough-v0:
   n_envs: 256
   n_timesteps: !!float 5e6
   # From scratch (the LQR, thrown by the sensors' delay, is no teacher here): the ground-effect
-  # task's hyperparameters without imitation.
+  # task's hyperparameters without imitation, on the task's sea, wind and sensors with the craft
+  # file's craft (`randomize: {}`). Trained on the randomised craft itself, seed 0 stalled at 19 %
+  # success after 5 M steps and 23 % after 10 M; trained on the nominal craft it holds 77 % of
+  # the randomised task's episodes (README, WiSE-TakeOffRough-v0 and WiSE-GroundEffectRough-v0).
+  env_kwargs:
+    randomize: {}
   policy: MlpPolicy
   normalize: true
   n_steps: 64
@@ -91,3 +96,24 @@ WiSE-TakeOff-v1:
   max_grad_norm: 0.5
   policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
   eval_every: !!float 4e6
+
+WiSE-Landing-v0:
+  n_envs: 256
+  n_timesteps: !!float 1e7
+  # From scratch: the ground-effect tasks' hyperparameters without imitation; gamma 0.99 (a 5 s
+  # horizon) sees the touchdown coming from the flare. Seed 0 lands cleanly in 3-5 % of the
+  # episodes at sea states 0-3 after 10 M steps, below the PID's landing sequence (0-24 %): no
+  # landing policy is shipped yet.
+  policy: MlpPolicy
+  normalize: true
+  n_steps: 64
+  batch_size: 4096
+  n_epochs: 5
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: !!float 3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  max_grad_norm: 0.5
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
+  eval_every: !!float 1e6

@@ -9,6 +9,7 @@ use crate::environment::Environment;
 use crate::hydro::strip::AddedMass;
 use crate::hydro::{hydro_forces_in, BodyForce, HydroMethod};
 use crate::state::{Controls, StateVector, ELEVATOR, H, Q, THETA, THROTTLE, U, W, X};
+use crate::variation::Variation;
 use crate::weather::{air_relative_velocity, Local};
 
 /// A craft in its surroundings with a chosen hydrodynamic method: everything the
@@ -165,13 +166,20 @@ impl Model {
 
     /// Every force and moment at state `s` in the weather `local` sees.
     pub fn forces_in(&self, s: &StateVector, local: &Local<'_>) -> ForceBreakdown {
-        let (st, ct) = s[THETA].sin_cos();
-        self.forces_sc(s, st, ct, local)
+        self.forces_varied(s, local, &Variation::NOMINAL)
     }
 
-    /// As [`Model::forces_in`], with sinθ and cosθ of the state given.
+    /// Every force and moment at state `s` in the weather `local` sees, on the craft varied by
+    /// `var` ([`crate::variation`]; the weight's moment of a CG shift is in
+    /// [`Model::derivatives_varied`], not here).
+    pub fn forces_varied(&self, s: &StateVector, local: &Local<'_>, var: &Variation) -> ForceBreakdown {
+        let (st, ct) = s[THETA].sin_cos();
+        self.forces_sc(s, st, ct, local, var)
+    }
+
+    /// As [`Model::forces_varied`], with sinθ and cosθ of the state given.
     #[inline]
-    fn forces_sc(&self, s: &StateVector, st: f64, ct: f64, local: &Local<'_>) -> ForceBreakdown {
+    fn forces_sc(&self, s: &StateVector, st: f64, ct: f64, local: &Local<'_>, var: &Variation) -> ForceBreakdown {
         let craft = &*self.craft;
         let env = &self.env;
         let wing_height_mean = craft.wing_height_sc(s[H], st, ct);
@@ -195,7 +203,7 @@ impl Model {
                 height: wing_height,
                 elevator: s[ELEVATOR],
             });
-            let qs = 0.5 * env.air_density * airspeed * airspeed * craft.wing_area();
+            let qs = 0.5 * env.air_density * airspeed * airspeed * craft.wing_area() * var.aero_factor;
             let (ca, cn) = body_coefficients(c.cl, c.cd, alpha);
             out.aero = BodyForce {
                 fx: qs * ca,
@@ -208,9 +216,9 @@ impl Model {
         }
         let hf = hydro_forces_in(craft, env, self.hydro, s, st, ct, local);
         out.hydrostatic = hf.buoyancy;
-        out.planing = hf.planing;
-        out.friction = hf.friction;
-        out.damping = hf.damping;
+        out.planing = hf.planing.scaled(var.hydro_factor);
+        out.friction = hf.friction.scaled(var.hydro_factor);
+        out.damping = hf.damping.scaled(var.hydro_factor);
         out.cv = hf.cv;
         out.planing_weight = hf.planing_weight;
         out.lambda = hf.lambda;
@@ -218,7 +226,9 @@ impl Model {
         out.added_mass = hf.added_mass;
         out.dynamic_pressure_ratio = hf.dynamic_pressure_ratio;
         out.wetted_area = hf.wetted_area;
-        let thrust = craft.propulsion.thrust(s[THROTTLE], ua, env.air_density);
+        let thrust = craft
+            .propulsion
+            .thrust_at_power(s[THROTTLE], var.power_factor, ua, env.air_density);
         let (fx, fz, m) = craft.propulsion.force(thrust);
         out.thrust = BodyForce { fx, fz, m };
         out
@@ -237,12 +247,31 @@ impl Model {
     #[inline]
     pub fn derivatives_in(&self, s: &StateVector, c: &Controls, local: &Local<'_>) -> StateVector {
         let (st, ct) = s[THETA].sin_cos();
-        let fb = self.forces_sc(s, st, ct, local);
+        let fb = self.forces_sc(s, st, ct, local, &Variation::NOMINAL);
         let f = fb.total();
+        let inertia = (self.craft.mass(), self.craft.iyy());
         if fb.added_mass.is_zero() {
-            self.rates(s, c, &f, st, ct)
+            self.rates(s, c, &f, inertia, st, ct)
         } else {
-            self.rates_added_mass(s, c, &f, &fb.added_mass, st, ct)
+            self.rates_added_mass(s, c, &f, &fb.added_mass, inertia, st, ct)
+        }
+    }
+
+    /// As [`Model::derivatives_in`], for the craft varied by `var` ([`crate::variation`]): its
+    /// forces scaled, its mass and inertia, and the weight's moment about the file's CG when
+    /// the CG is shifted, M = −Δx m g cosθ.
+    #[inline]
+    pub fn derivatives_varied(&self, s: &StateVector, c: &Controls, local: &Local<'_>, var: &Variation) -> StateVector {
+        let (st, ct) = s[THETA].sin_cos();
+        let fb = self.forces_sc(s, st, ct, local, var);
+        let mut f = fb.total();
+        let mass = self.craft.mass() * var.mass_factor;
+        f.m -= var.cg_shift_m * mass * self.env.gravity * ct;
+        let inertia = (mass, self.craft.iyy() * var.iyy_factor);
+        if fb.added_mass.is_zero() {
+            self.rates(s, c, &f, inertia, st, ct)
+        } else {
+            self.rates_added_mass(s, c, &f, &fb.added_mass, inertia, st, ct)
         }
     }
 
@@ -257,10 +286,11 @@ impl Model {
         am: &AddedMass,
     ) -> StateVector {
         let (st, ct) = s[THETA].sin_cos();
+        let inertia = (self.craft.mass(), self.craft.iyy());
         if am.is_zero() {
-            self.rates(s, c, f, st, ct)
+            self.rates(s, c, f, inertia, st, ct)
         } else {
-            self.rates_added_mass(s, c, f, am, st, ct)
+            self.rates_added_mass(s, c, f, am, inertia, st, ct)
         }
     }
 
@@ -269,17 +299,18 @@ impl Model {
     /// equations M (a − a_kin) = F − A a give (M + A) a = M a_rb, solved by Cholesky on the
     /// stack (M + A is symmetric positive definite: A is a sum of m_a J Jᵀ ≥ 0).
     #[inline]
+    #[allow(clippy::too_many_arguments)]
     fn rates_added_mass(
         &self,
         s: &StateVector,
         c: &Controls,
         f: &BodyForce,
         am: &AddedMass,
+        (m, iyy): (f64, f64),
         st: f64,
         ct: f64,
     ) -> StateVector {
-        let mut d = self.rates(s, c, f, st, ct);
-        let (m, iyy) = (self.craft.mass(), self.craft.iyy());
+        let mut d = self.rates(s, c, f, (m, iyy), st, ct);
         let mut mass = am.matrix();
         mass[(0, 0)] += m;
         mass[(1, 1)] += m;
@@ -298,21 +329,30 @@ impl Model {
     #[inline]
     pub fn derivatives_from(&self, s: &StateVector, c: &Controls, f: &BodyForce) -> StateVector {
         let (st, ct) = s[THETA].sin_cos();
-        self.rates(s, c, f, st, ct)
+        self.rates(s, c, f, (self.craft.mass(), self.craft.iyy()), st, ct)
     }
 
     #[inline]
-    fn rates(&self, s: &StateVector, c: &Controls, f: &BodyForce, st: f64, ct: f64) -> StateVector {
+    /// Rates of the rigid body of mass `m` (kg) and pitch inertia `iyy` (kg m²).
+    fn rates(
+        &self,
+        s: &StateVector,
+        c: &Controls,
+        f: &BodyForce,
+        (m, iyy): (f64, f64),
+        st: f64,
+        ct: f64,
+    ) -> StateVector {
         let craft = &*self.craft;
         let g = self.env.gravity;
         let (u, w, q) = (s[U], s[W], s[Q]);
         let mut d = StateVector::zeros();
         d[X] = u * ct + w * st;
         d[H] = u * st - w * ct;
-        d[U] = f.fx / craft.mass() - q * w - g * st;
-        d[W] = f.fz / craft.mass() + q * u + g * ct;
+        d[U] = f.fx / m - q * w - g * st;
+        d[W] = f.fz / m + q * u + g * ct;
         d[THETA] = q;
-        d[Q] = f.m / craft.iyy();
+        d[Q] = f.m / iyy;
         d[THROTTLE] = craft.actuators.throttle_rate_of(s[THROTTLE], c.throttle);
         d[ELEVATOR] = craft.actuators.elevator_rate_of(s[ELEVATOR], c.elevator);
         d

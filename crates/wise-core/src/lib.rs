@@ -18,6 +18,7 @@
 //! - [`trim`], [`linearize`], [`report`]: steady flight, Jacobians, the stability report;
 //! - [`sea`], [`wind`]: waves and the air near the surface;
 //! - [`weather`]: one craft's sea and wind over its episode, and what its equations see;
+//! - [`variation`]: one craft's departure from its file over an episode (domain randomisation);
 //! - [`batch`]: many craft stepped in parallel, with per-craft random streams and weather;
 //! - [`scenario`]: the paper's scripted take-off;
 //! - [`task`]: the reinforcement-learning tasks (observations, rewards, episodes).
@@ -43,6 +44,7 @@ pub mod snapshot;
 pub mod state;
 pub mod task;
 pub mod trim;
+pub mod variation;
 pub mod weather;
 pub mod wind;
 

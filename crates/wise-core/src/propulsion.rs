@@ -71,7 +71,14 @@ impl Propulsion {
     /// disk gives nothing and the paper's law its static value.
     #[inline]
     pub fn thrust(&self, throttle: f64, v: f64, rho: f64) -> f64 {
-        let p = throttle.clamp(0.0, 1.0) * self.power;
+        self.thrust_at_power(throttle, 1.0, v, rho)
+    }
+
+    /// [`Propulsion::thrust`] of an engine whose power is `power_factor` times the file's
+    /// (domain randomisation, [`crate::variation`]; 1 gives `thrust` bit for bit).
+    #[inline]
+    pub fn thrust_at_power(&self, throttle: f64, power_factor: f64, v: f64, rho: f64) -> f64 {
+        let p = throttle.clamp(0.0, 1.0) * self.power * power_factor;
         let v = v.max(0.0);
         match self.law {
             // The paper's law knows no density; without air it gives the static thrust.

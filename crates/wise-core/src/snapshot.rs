@@ -11,7 +11,7 @@ use crate::error::{Result, WiseError};
 /// First bytes of every snapshot.
 pub const MAGIC: [u8; 8] = *b"WISESNAP";
 /// The format version written; a snapshot of another version is refused.
-pub const VERSION: u16 = 4;
+pub const VERSION: u16 = 5;
 
 fn damaged(message: impl Into<String>) -> WiseError {
     WiseError::argument("data", message)
@@ -25,7 +25,7 @@ pub fn fingerprint(bytes: &[u8]) -> u64 {
 }
 
 /// The identity of an engine's configuration: the craft, the surroundings, the hydro
-/// method, the integration step and the weather its episodes are drawn from (what must
+/// method, the integration step, the weather and the variations its episodes are drawn from (what must
 /// agree for a restored state to mean the same).
 pub fn engine_identity(engine: &BatchEngine) -> u64 {
     let model = engine.model();
@@ -37,6 +37,7 @@ pub fn engine_identity(engine: &BatchEngine) -> u64 {
         c.dt.to_bits(),
         c.substeps,
         engine.weather_config(),
+        engine.randomize(),
     ))
     .expect("configurations serialise");
     fingerprint(text.as_bytes())

@@ -61,7 +61,8 @@ pub enum Drawn<T> {
 }
 
 impl<T: Copy> Drawn<T> {
-    fn bounds(&self) -> (T, T) {
+    /// (low, high): the value twice when fixed.
+    pub fn bounds(&self) -> (T, T) {
         match *self {
             Drawn::Fixed(v) => (v, v),
             Drawn::Range([a, b]) => (a, b),
@@ -283,7 +284,7 @@ impl SeaSpec {
 }
 
 /// A value drawn from `d` (one uniform when it is a range of positive width).
-fn draw_f64<R: Rng + ?Sized>(d: Drawn<f64>, rng: &mut R) -> f64 {
+pub(crate) fn draw_f64<R: Rng + ?Sized>(d: Drawn<f64>, rng: &mut R) -> f64 {
     let (lo, hi) = d.bounds();
     if hi > lo {
         lo + (hi - lo) * rng.random::<f64>()

@@ -50,7 +50,7 @@ const CRUISE_SPEED_MS: f64 = 36.0;
 /// The craft presets the batch tests run on.
 const PRESETS: [&str; 2] = ["wise18", "wise18-table"];
 /// The shipped tasks.
-const TASKS: [&str; 3] = ["takeoff", "takeoff_v1", "ground_effect"];
+const TASKS: [&str; 4] = ["takeoff", "takeoff_v1", "ground_effect", "landing"];
 
 fn craft(preset: &str) -> Arc<Craft> {
     static WISE18: OnceLock<Arc<Craft>> = OnceLock::new();
@@ -99,12 +99,15 @@ fn dry_height(model: &Model, theta: f64) -> f64 {
     height_for_clearance(model, theta, DRY_CLEARANCE_M)
 }
 
-/// A fresh episode at its start state `s0` (target in the middle of the target band).
+/// A fresh episode at its start state `s0` (target in the middle of the target band; the
+/// landing's, the float height).
 fn episode_at(model: &Model, cfg: &TaskConfig, s0: &StateVector) -> Episode {
-    let band = cfg.target.height_range_m;
     // (Private bookkeeping fields: set the public ones on a default episode.)
     let mut ep = Episode::default();
-    ep.target_height = 0.5 * (band[0] + band[1]);
+    ep.target_height = match cfg.target.height_range_m {
+        Some(band) => 0.5 * (band[0] + band[1]),
+        None => model.craft.static_float.height,
+    };
     ep.potential = ep.potential_of(model, cfg, s0);
     ep
 }
@@ -220,14 +223,14 @@ fn assert_failure_after(
     relax(&mut relaxed);
     relaxed.validate().expect("the relaxed task is valid");
     let r = last_after(model, &relaxed, states, dt, false);
-    assert_eq!(
-        r.3,
-        Reason::None,
+    // (A landing at taxi speed on the water ends as landed: no failure.)
+    assert!(
+        !r.3.is_failure(),
         "with the {} limit relaxed the state still ends the episode ({})",
         reason_name(expected),
         reason_name(r.3)
     );
-    assert!(!r.1 && !r.2);
+    assert!(r.3 == Reason::Landed || (!r.1 && !r.2));
 }
 
 // ---------------------------------------------------------------------------------------
@@ -270,7 +273,7 @@ fn porpoising_ends_with_a_fast_pitch_rate_on_the_water_under_way() {
         });
         // Below the speed that counts, or out of the water, the same rate is no porpoising.
         let slow = at(f.height, 0.5 * l.porpoising_min_speed_ms, 0.0, f.pitch, q);
-        assert_eq!(last(&m, &cfg, &[slow], false).3, Reason::None, "{name}: slow");
+        assert!(!last(&m, &cfg, &[slow], false).3.is_failure(), "{name}: slow");
         let dry = at(dry_height(&m, f.pitch), u, 0.0, f.pitch, q);
         assert_eq!(last(&m, &cfg, &[dry], false).3, Reason::None, "{name}: dry");
     }
@@ -295,7 +298,7 @@ fn water_impact_ends_when_the_hull_meets_the_water_sinking_fast_in_flight() {
         let r = last(&m, &cfg, &[impact], false);
         match cfg.kind {
             TaskKind::Takeoff => assert_eq!(r.3, Reason::None, "no impact before lift-off"),
-            TaskKind::GroundEffect => assert_end(&cfg, &r, Reason::WaterImpact),
+            TaskKind::GroundEffect | TaskKind::Landing => assert_end(&cfg, &r, Reason::WaterImpact),
         }
     }
 }
@@ -356,7 +359,7 @@ fn a_faulted_craft_ends_non_finite() {
             m.craft.rest_state(),
             at(AIRBORNE_HEIGHT_M, CRUISE_SPEED_MS, 0.0, 0.0, 0.0),
         ] {
-            assert_eq!(last(&m, &cfg, &[s], false).3, Reason::None, "{name}: not faulted");
+            assert!(!last(&m, &cfg, &[s], false).3.is_failure(), "{name}: not faulted");
             let r = last(&m, &cfg, &[s], true);
             assert_end(&cfg, &r, Reason::NonFinite);
         }
@@ -372,7 +375,7 @@ fn the_time_limit_truncates_at_its_step_and_not_before() {
         let steps = (cfg.time_limit_s / EXACT_DT).round() as usize;
         let s = match cfg.kind {
             TaskKind::Takeoff => m.craft.rest_state(),
-            TaskKind::GroundEffect => at(AIRBORNE_HEIGHT_M, CRUISE_SPEED_MS, 0.0, 0.0, 0.0),
+            TaskKind::GroundEffect | TaskKind::Landing => at(AIRBORNE_HEIGHT_M, CRUISE_SPEED_MS, 0.0, 0.0, 0.0),
         };
         let results = run(&m, &cfg, &vec![s; steps], EXACT_DT, false);
         for (k, r) in results[..steps - 1].iter().enumerate() {
@@ -438,7 +441,7 @@ fn staying_on_the_water_in_flight_ends_after_the_contact_limit() {
 fn success_is_the_takeoff_band_held_long_enough() {
     let m = model();
     let cfg = task("takeoff");
-    let band = cfg.target.height_range_m;
+    let band = cfg.target.height_range_m.expect("a take-off band");
     let s = at(0.5 * (band[0] + band[1]), CRUISE_SPEED_MS, 0.0, 0.0, 0.0);
     assert!(hull_clearance(&m, &s) > 0.0);
     let hold = cfg.success.hold_time_s.expect("the take-off holds");
@@ -501,7 +504,7 @@ fn failures_are_checked_in_the_documented_order() {
     }
     // A failure before success: a faulted craft in the band at the end of its hold.
     let cfg = task("takeoff");
-    let band = cfg.target.height_range_m;
+    let band = cfg.target.height_range_m.expect("a take-off band");
     let s = at(0.5 * (band[0] + band[1]), CRUISE_SPEED_MS, 0.0, 0.0, 0.0);
     let n = (cfg.success.hold_time_s.unwrap() / CONTROL_DT).round() as usize;
     let mut ep = episode_at(&m, &cfg, &m.craft.rest_state());
@@ -544,7 +547,7 @@ fn takeoff_success_needs_the_whole_hold_and_leaving_the_band_restarts_it() {
     let m = model();
     let cfg = task("takeoff");
     let k = &cfg.success;
-    let band = cfg.target.height_range_m;
+    let band = cfg.target.height_range_m.expect("a take-off band");
     let hold = k.hold_time_s.unwrap();
     let band_weight = cfg.rewards.band.expect("a band term").weight;
     let inside = at(0.5 * (band[0] + band[1]), CRUISE_SPEED_MS, 0.0, 0.0, 0.0);
@@ -613,7 +616,7 @@ fn ground_effect_success_is_a_dry_episode_on_target_to_the_time_limit() {
     cfg.time_limit_s = 1.0;
     let rmse = cfg.success.max_height_rmse_m.unwrap();
     let steps = (cfg.time_limit_s / EXACT_DT).round() as usize;
-    let band = cfg.target.height_range_m;
+    let band = cfg.target.height_range_m.expect("a take-off band");
     let target = 0.5 * (band[0] + band[1]);
     let episode = |errors: &[f64], wet_step: Option<usize>| -> (Episode, StepResult) {
         let mut ep = Episode::default();
@@ -673,7 +676,7 @@ fn takeoff_v1_starts_differ_and_stay_inside_the_stated_distribution() {
     let cfg = task("takeoff_v1");
     let sc = &cfg.start;
     let speeds = sc.speed_range_ms.expect("v1 starts at a drawn speed");
-    let targets = cfg.target.height_range_m;
+    let targets = cfg.target.height_range_m.expect("a take-off band");
     let rest = m.craft.rest_state();
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let (mut t, mut v, mut dh, mut dth) = (vec![], vec![], vec![], vec![]);
@@ -708,7 +711,7 @@ fn takeoff_v1_starts_differ_and_stay_inside_the_stated_distribution() {
     let v0 = task("takeoff");
     let mut ep = Episode::default();
     ep.start(&m, &v0, &v0.start, &rest, &mut rng);
-    let band = v0.target.height_range_m;
+    let band = v0.target.height_range_m.expect("a take-off band");
     assert_eq!(ep.target_height, 0.5 * (band[0] + band[1]));
 }
 

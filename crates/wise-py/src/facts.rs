@@ -245,10 +245,11 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("HYDRO_METHODS", HydroMethod::ALL.map(HydroMethod::name).to_vec())?;
     m.add("PLANING_CV_BLEND", PLANING_CV_BLEND)?;
     m.add("REASON_NAMES", REASON_NAMES.to_vec())?;
-    // The end reasons that are failures (not none, success or the time limit).
-    let failures: Vec<i64> = (0..REASON_NAMES.len() as u8)
-        .filter(|&r| ![Reason::None as u8, Reason::Success as u8, Reason::TimeLimit as u8].contains(&r))
-        .map(i64::from)
+    // The end reasons that are failures (not none, success, the time limit or a landing).
+    let failures: Vec<i64> = Reason::ALL
+        .iter()
+        .filter(|r| r.is_failure())
+        .map(|&r| i64::from(r as u8))
         .collect();
     m.add("FAILURE_REASONS", failures)?;
     m.add("LIFTOFF_HEIGHT_M", LIFTOFF_HEIGHT_M)?;

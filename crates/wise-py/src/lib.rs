@@ -10,6 +10,7 @@ mod simulator;
 mod surroundings;
 mod takeoff;
 mod task;
+mod variation;
 mod weather;
 
 use pyo3::prelude::*;

@@ -163,7 +163,7 @@ impl TaskBatch {
 #[pymethods]
 impl TaskBatch {
     #[new]
-    #[pyo3(signature = (task = "takeoff", craft = "wise18", hydro = "planing", num_envs = 1, dt = DEFAULT_DT, substeps = DEFAULT_SUBSTEPS as i64, num_threads = None, autoreset_mode = "next_step", sea = None, sea_state = None, wind = None))]
+    #[pyo3(signature = (task = "takeoff", craft = "wise18", hydro = "planing", num_envs = 1, dt = DEFAULT_DT, substeps = DEFAULT_SUBSTEPS as i64, num_threads = None, autoreset_mode = "next_step", sea = None, sea_state = None, wind = None, randomize = None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -178,6 +178,7 @@ impl TaskBatch {
         sea: Option<&Bound<'_, PyAny>>,
         sea_state: Option<&Bound<'_, PyAny>>,
         wind: Option<&Bound<'_, PyAny>>,
+        randomize: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let config = BatchConfig {
             num_craft: count_arg("num_envs", num_envs)?,
@@ -193,6 +194,7 @@ impl TaskBatch {
         let n = config.num_craft;
         let mut cfg = TaskConfig::load(task).py()?;
         (cfg.sea, cfg.wind) = crate::weather::task_weather(py, (cfg.sea, cfg.wind), [sea, sea_state, wind])?;
+        cfg.randomize = crate::variation::task_randomize(py, cfg.randomize, randomize)?;
         let craft = craft.to_string();
         let batch = py
             .detach(|| -> wise_core::Result<CoreBatch> {
@@ -252,6 +254,20 @@ impl TaskBatch {
     /// `Simulator.weather` (`hs_m` and `w20_ms` are what its reset drew).
     fn weather<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
         crate::weather::weather_now(py, lock(&self.batch, CLASS)?.engine())
+    }
+
+    /// The ranges each episode's craft is drawn from, as a task file's `[randomize]` section
+    /// (None: the craft file's craft).
+    #[getter]
+    fn randomize<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        crate::weather::section_to_py(py, self.cfg.randomize.as_ref())
+    }
+
+    /// Each episode's craft as its reset drew it, as (N,) float64 arrays in a dict:
+    /// `mass_factor`, `cg_shift_m` (forward, m), `iyy_factor`, `power_factor`, `aero_factor`,
+    /// `hydro_factor` (all 1, and the shift 0, for the craft file's craft).
+    fn variation<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        crate::variation::variations_now(py, lock(&self.batch, CLASS)?.engine())
     }
 
     /// Worker threads.

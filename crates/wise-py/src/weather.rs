@@ -11,7 +11,7 @@ use wise_core::weather::{Drawn, SeaSpec, WeatherConfig, WindSpec};
 use crate::error::{argument, IntoPy};
 
 /// One section from a dict (via JSON, so that the core's serde definitions read it).
-fn section<T: serde::de::DeserializeOwned>(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<T> {
+pub fn section<T: serde::de::DeserializeOwned>(py: Python<'_>, obj: &Bound<'_, PyAny>, name: &str) -> PyResult<T> {
     if !obj.is_instance_of::<PyDict>() {
         return Err(argument(
             name,

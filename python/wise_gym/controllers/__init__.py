@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from .._core import DEFAULTS, task_config
 from .base import Controller, actions, decode
+from .landing import LandingSequence
 from .lqr import LQRController
 from .openloop import OpenLoopTakeoff
 from .pid import PIDController
@@ -17,6 +18,7 @@ __all__ = [
     "BASELINES",
     "Controller",
     "LQRController",
+    "LandingSequence",
     "OpenLoopTakeoff",
     "PIDController",
     "actions",
@@ -38,14 +40,18 @@ def make_controller(
     control_dt: float = DEFAULTS["control_dt"],
 ) -> Controller:
     """The baseline ``name`` (one of :data:`BASELINES`) for ``task`` on ``craft`` with ``hydro``, at
-    the control step ``control_dt`` (s). ``task`` is a task kind (``takeoff``, ``ground_effect``), a
-    shipped task's name or a task ``.toml`` path; the baseline follows the task's kind."""
-    kinds = ("takeoff", "ground_effect")
+    the control step ``control_dt`` (s). ``task`` is a task kind (``takeoff``, ``ground_effect``,
+    ``landing``), a shipped task's name or a task ``.toml`` path; the baseline follows the task's
+    kind (the landing: the ground-effect controller inside :class:`LandingSequence`)."""
+    kinds = ("takeoff", "ground_effect", "landing")
     config = None if task in kinds else task_config(task)
     task = task if config is None else config["kind"]
     # The speed loop holds what the task measures: the ground speed, or the airspeed.
     airspeed = config is not None and config["target"].get("speed_reference") == "air"
     kwargs = {"num_envs": num_envs, "craft": craft, "control_dt": control_dt}
+    if task == "landing" and name in ("pid", "lqr"):
+        inner = make_controller(name, "ground_effect", num_envs, craft, hydro, control_dt)
+        return LandingSequence(inner, hydro=hydro, **kwargs)
     if name == "pid":
         return PIDController(task=task, hydro=hydro, airspeed=airspeed, **kwargs)
     if name == "lqr":

@@ -9,6 +9,7 @@ use crate::dynamics::{ForceBreakdown, Model};
 use crate::error::{Result, WiseError};
 use crate::integrator::rk4_step;
 use crate::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
+use crate::variation::{RandomizeConfig, Variation};
 use crate::weather::{air_relative_velocity, Weather, WeatherConfig};
 
 /// Below this many craft a step runs on the calling thread: the threads cost more than
@@ -100,28 +101,35 @@ pub fn craft_rng(seed: u64, index: usize) -> ChaCha8Rng {
     r
 }
 
-/// Advance one craft by one control step of `substeps` RK4 steps in its weather; `false`
-/// (and the state and weather left as they were) if the result is not finite. A craft with
-/// weather then advances its clock and turbulence from its stream (calm craft draw nothing).
+/// Advance one craft, varied by `var`, by one control step of `substeps` RK4 steps in its
+/// weather; `false` (and the state and weather left as they were) if the result is not
+/// finite. A craft with weather then advances its clock and turbulence from its stream (calm
+/// craft draw nothing).
 #[inline]
+#[allow(clippy::too_many_arguments)]
 pub(crate) fn advance(
     model: &Model,
     s: &mut StateVector,
     weather: &mut Weather,
+    var: &Variation,
     rng: &mut ChaCha8Rng,
     c: &Controls,
     dt: f64,
     substeps: usize,
 ) -> bool {
     let mut y = *s;
-    if weather.is_calm() {
+    if weather.is_calm() && var.is_nominal() {
         for _ in 0..substeps {
             y = rk4_step(|x| model.derivatives(x, c), &y, dt);
         }
     } else {
         for k in 0..substeps {
             let t0 = dt * k as f64;
-            y = rk4_step_timed(|t, x| model.derivatives_in(x, c, &weather.local(t0 + t)), &y, dt);
+            y = rk4_step_timed(
+                |t, x| model.derivatives_varied(x, c, &weather.local(t0 + t), var),
+                &y,
+                dt,
+            );
         }
     }
     if !y.iter().all(|v| v.is_finite()) {
@@ -149,14 +157,17 @@ fn rk4_step_timed(f: impl Fn(f64, &StateVector) -> StateVector, y: &StateVector,
     y + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0)
 }
 
-/// What the parallel iteration over craft yields: index, ((state, fault flag), stream),
-/// (extra, input).
+/// What the parallel iteration over craft yields: index, ((((state, fault flag), stream),
+/// weather), variation), (extra, input).
 type Parts<'a, T, I> = (
     usize,
     (
         (
-            ((&'a mut StateVector, &'a mut bool), &'a mut ChaCha8Rng),
-            &'a mut Weather,
+            (
+                ((&'a mut StateVector, &'a mut bool), &'a mut ChaCha8Rng),
+                &'a mut Weather,
+            ),
+            &'a mut Variation,
         ),
         (&'a mut T, &'a I),
     ),
@@ -177,31 +188,48 @@ pub struct CraftMut<'a> {
     pub weather: &'a mut Weather,
     /// The weather every craft's episode is drawn from (`None`: calm).
     pub weather_config: Option<&'a WeatherConfig>,
+    /// How the craft departs from its file this episode.
+    pub variation: &'a mut Variation,
+    /// The ranges every craft's variation is drawn from (`None`: the file's craft).
+    pub randomize: Option<&'a RandomizeConfig>,
 }
 
 impl CraftMut<'_> {
-    /// Draw the craft's weather for a new episode from its stream, for its current state as
-    /// the start (calm, and no draw, when the engine has no weather).
-    pub fn new_weather(&mut self, model: &Model) {
+    /// Draw what a new episode meets from the craft's stream, for its current state as the
+    /// start: its weather, then its variation (calm, the file's craft and no draw when the
+    /// engine has neither).
+    pub fn new_episode(&mut self, model: &Model) {
         *self.weather = match self.weather_config {
             None => Weather::calm(),
             Some(cfg) => Weather::draw(cfg, &model.craft, model.env.gravity, self.state, self.rng)
                 .expect("the weather configuration was checked when it was set"),
         };
+        *self.variation = self.randomize.map_or(Variation::NOMINAL, |r| r.draw(self.rng));
     }
 
     /// One control step of `substeps` RK4 steps of `dt` s under `controls` in the craft's
     /// weather, unless it is held; a craft whose state would turn non-finite is held.
     #[inline]
     pub fn advance(&mut self, model: &Model, controls: &Controls, dt: f64, substeps: usize) {
-        if !*self.faulted && !advance(model, self.state, self.weather, self.rng, controls, dt, substeps) {
+        if !*self.faulted
+            && !advance(
+                model,
+                self.state,
+                self.weather,
+                self.variation,
+                self.rng,
+                controls,
+                dt,
+                substeps,
+            )
+        {
             *self.faulted = true;
         }
     }
 }
 
-/// The engine's part of a snapshot: chosen craft's states, fault flags, stream positions and
-/// weather (sea realisation, clock and turbulence state).
+/// The engine's part of a snapshot: chosen craft's states, fault flags, stream positions,
+/// weather (sea realisation, clock and turbulence state) and variations.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EngineSnapshot {
     /// The craft indices it holds, in order.
@@ -210,6 +238,7 @@ pub struct EngineSnapshot {
     faulted: Vec<bool>,
     rngs: Vec<ChaCha8Rng>,
     weather: Vec<Weather>,
+    variations: Vec<Variation>,
 }
 
 impl EngineSnapshot {
@@ -233,6 +262,8 @@ pub struct BatchEngine {
     rngs: Vec<ChaCha8Rng>,
     weather: Vec<Weather>,
     weather_config: Option<WeatherConfig>,
+    variations: Vec<Variation>,
+    randomize: Option<RandomizeConfig>,
     start: StartDistribution,
     pool: rayon::ThreadPool,
 }
@@ -302,6 +333,8 @@ impl BatchEngine {
             rngs: (0..n).map(|i| craft_rng(config.seed, i)).collect(),
             weather: vec![Weather::calm(); n],
             weather_config: None,
+            variations: vec![Variation::NOMINAL; n],
+            randomize: None,
             start: StartDistribution::default(),
             model,
             config,
@@ -370,6 +403,27 @@ impl BatchEngine {
         &self.weather
     }
 
+    /// The ranges every craft's variation is drawn from at its next reset (`None` or nominal
+    /// ranges: the file's craft), checked. The craft keep their current variation until they
+    /// are reset.
+    pub fn set_randomize(&mut self, config: Option<RandomizeConfig>) -> Result<()> {
+        if let Some(c) = &config {
+            c.validate()?;
+        }
+        self.randomize = config.filter(|c| !c.is_nominal());
+        Ok(())
+    }
+
+    /// The randomisation ranges (`None`: the file's craft).
+    pub fn randomize(&self) -> Option<&RandomizeConfig> {
+        self.randomize.as_ref()
+    }
+
+    /// Each craft's variation this episode.
+    pub fn variations(&self) -> &[Variation] {
+        &self.variations
+    }
+
     /// The distribution sampled by [`BatchEngine::reset_sampled`].
     pub fn set_start_distribution(&mut self, start: StartDistribution) {
         self.start = start;
@@ -405,7 +459,7 @@ impl BatchEngine {
         for i in chosen {
             self.states[i] = StateVector::from_column_slice(&states[i * STATE_DIM..(i + 1) * STATE_DIM]);
             self.faulted[i] = false;
-            self.draw_weather(i);
+            self.draw_episode(i);
         }
         Ok(())
     }
@@ -416,22 +470,22 @@ impl BatchEngine {
         for i in selected(mask, self.len(), "mask")? {
             self.states[i] = self.start.sample(&self.model.craft, &mut self.rngs[i]);
             self.faulted[i] = false;
-            self.draw_weather(i);
+            self.draw_episode(i);
         }
         Ok(())
     }
 
-    /// Draw craft `i`'s weather for a new episode from its stream (calm without a draw when
-    /// no weather is set).
-    fn draw_weather(&mut self, i: usize) {
-        self.weather[i] = match &self.weather_config {
-            None => Weather::calm(),
-            Some(cfg) => {
-                let m = &self.model;
-                Weather::draw(cfg, &m.craft, m.env.gravity, &self.states[i], &mut self.rngs[i])
-                    .expect("the weather configuration was checked when it was set")
-            }
-        };
+    /// Draw craft `i`'s weather and variation for a new episode from its stream
+    /// ([`CraftMut::new_episode`]).
+    fn draw_episode(&mut self, i: usize) {
+        let model = self.model.clone();
+        self.for_range(
+            i,
+            i + 1,
+            &mut [()],
+            &[()],
+            &|mut c: CraftMut<'_>, _: &mut (), _: &()| c.new_episode(&model),
+        );
     }
 
     /// Reseed every craft's stream: craft i continues on stream i of `seed`.
@@ -495,6 +549,7 @@ impl BatchEngine {
             self.rngs.clone(),
             extra.to_vec(),
             self.weather.clone(),
+            self.variations.clone(),
         );
         for start in (0..n).step_by(per) {
             if start > 0 && interrupt() {
@@ -503,6 +558,7 @@ impl BatchEngine {
                 self.rngs = backup.2;
                 extra.clone_from_slice(&backup.3);
                 self.weather = backup.4;
+                self.variations = backup.5;
                 return Err(WiseError::Interrupted);
             }
             let end = (start + per).min(n);
@@ -521,8 +577,10 @@ impl BatchEngine {
         let faulted = &mut self.faulted[start..end];
         let rngs = &mut self.rngs[start..end];
         let weather = &mut self.weather[start..end];
+        let variations = &mut self.variations[start..end];
         let weather_config = self.weather_config.as_ref();
-        let one = |(k, ((((state, faulted), rng), weather), (e, i))): Parts<'_, T, I>| {
+        let randomize = self.randomize.as_ref();
+        let one = |(k, (((((state, faulted), rng), weather), variation), (e, i))): Parts<'_, T, I>| {
             let craft = CraftMut {
                 index: start + k,
                 state,
@@ -530,6 +588,8 @@ impl BatchEngine {
                 rng,
                 weather,
                 weather_config,
+                variation,
+                randomize,
             };
             work(craft, e, i)
         };
@@ -539,6 +599,7 @@ impl BatchEngine {
                 .zip(faulted.iter_mut())
                 .zip(rngs.iter_mut())
                 .zip(weather.iter_mut())
+                .zip(variations.iter_mut())
                 .zip(extra.iter_mut().zip(inputs))
                 .enumerate()
                 .for_each(one);
@@ -549,6 +610,7 @@ impl BatchEngine {
                     .zip(faulted.par_iter_mut())
                     .zip(rngs.par_iter_mut())
                     .zip(weather.par_iter_mut())
+                    .zip(variations.par_iter_mut())
                     .zip(extra.par_iter_mut().zip(inputs.par_iter()))
                     .enumerate()
                     .with_min_len(CHUNK)
@@ -656,17 +718,21 @@ impl BatchEngine {
         Ok(())
     }
 
-    /// The force breakdown of every craft at its current state, in its weather.
+    /// The force breakdown of every craft at its current state, in its weather, as varied.
     pub fn forces(&self) -> Vec<ForceBreakdown> {
         let model = &self.model;
-        let one = |(s, w): (&StateVector, &Weather)| model.forces_in(s, &w.local(0.0));
+        let one = |(s, (w, v)): (&StateVector, (&Weather, &Variation))| model.forces_varied(s, &w.local(0.0), v);
         if self.len() < SERIAL_BELOW {
-            self.states.iter().zip(&self.weather).map(one).collect()
+            self.states
+                .iter()
+                .zip(self.weather.iter().zip(&self.variations))
+                .map(one)
+                .collect()
         } else {
             self.pool.install(|| {
                 self.states
                     .par_iter()
-                    .zip(self.weather.par_iter())
+                    .zip(self.weather.par_iter().zip(self.variations.par_iter()))
                     .with_min_len(CHUNK)
                     .map(one)
                     .collect()
@@ -750,6 +816,7 @@ impl BatchEngine {
             faulted: craft.iter().map(|&i| self.faulted[i]).collect(),
             rngs: craft.iter().map(|&i| self.rngs[i].clone()).collect(),
             weather: craft.iter().map(|&i| self.weather[i].clone()).collect(),
+            variations: craft.iter().map(|&i| self.variations[i]).collect(),
             craft,
         })
     }
@@ -764,6 +831,7 @@ impl BatchEngine {
             self.faulted[dst] = snap.faulted[src];
             self.rngs[dst] = snap.rngs[src].clone();
             self.weather[dst] = snap.weather[src].clone();
+            self.variations[dst] = snap.variations[src];
         }
         Ok(pairs)
     }
@@ -773,7 +841,8 @@ impl BatchEngine {
         let consistent = snap.states.len() == snap.len()
             && snap.faulted.len() == snap.len()
             && snap.rngs.len() == snap.len()
-            && snap.weather.len() == snap.len();
+            && snap.weather.len() == snap.len()
+            && snap.variations.len() == snap.len();
         if !consistent || snap.states.iter().flatten().any(|v| !v.is_finite()) {
             return Err(WiseError::argument("data", "the snapshot is damaged"));
         }

@@ -174,7 +174,7 @@ fn restart(
 ) {
     *craft.state = tc.episode.start(model, cfg, start, fallback, craft.rng);
     *craft.faulted = false;
-    craft.new_weather(model);
+    craft.new_episode(model);
     let local = craft.weather.local(0.0);
     tc.episode.start_in(model, cfg, craft.state, &local);
     tc.pending_reset = false;
@@ -200,10 +200,13 @@ fn restart(
 impl TaskBatch {
     /// `config.num_craft` episodes of `cfg` on `model`, integrated as `config` says
     /// (`config.seed` seeds the craft's streams as in the engine; `reset` may reseed each).
-    pub fn new(model: Model, cfg: TaskConfig, config: BatchConfig, autoreset: AutoReset) -> Result<Self> {
+    pub fn new(model: Model, mut cfg: TaskConfig, config: BatchConfig, autoreset: AutoReset) -> Result<Self> {
         cfg.validate()?;
+        // Ranges that draw only the file's craft are no randomisation.
+        cfg.randomize = cfg.randomize.filter(|r| !r.is_nominal());
         let mut engine = BatchEngine::named(model, config, "num_envs")?;
         engine.set_weather(Some(cfg.weather()))?;
+        engine.set_randomize(cfg.randomize.clone())?;
         let model = engine.model();
         // The trimmed state at the middle of the start box: a fallback for a draw that does
         // not trim (and a check that the task can start at all).
@@ -404,7 +407,7 @@ impl TaskBatch {
                     AutoReset::SameStep => {
                         *craft.state = ep.start(&model, cfg, start, fallback, craft.rng);
                         *craft.faulted = false;
-                        craft.new_weather(&model);
+                        craft.new_episode(&model);
                         let local = craft.weather.local(0.0);
                         ep.start_in(&model, cfg, craft.state, &local);
                         tc.out.obs = observation(
@@ -466,7 +469,7 @@ impl std::fmt::Debug for TaskBatch {
 }
 
 /// Reasons as names, indexed by their code.
-pub const REASON_NAMES: [&str; 10] = [
+pub const REASON_NAMES: [&str; 11] = [
     "none",
     "success",
     "nose_dive",
@@ -477,6 +480,7 @@ pub const REASON_NAMES: [&str; 10] = [
     "non_finite",
     "time_limit",
     "water_contact",
+    "landed",
 ];
 
-const _: () = assert!(Reason::WaterContact as usize == REASON_NAMES.len() - 1);
+const _: () = assert!(Reason::Landed as usize == REASON_NAMES.len() - 1 && Reason::ALL.len() == REASON_NAMES.len());

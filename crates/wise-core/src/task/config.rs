@@ -7,6 +7,7 @@ use serde::{Deserialize, Deserializer, Serialize};
 
 use super::sensors::SensorConfig;
 use crate::error::{Result, WiseError};
+use crate::variation::RandomizeConfig;
 use crate::weather::{SeaSpec, WeatherConfig, WindSpec};
 
 /// Which task.
@@ -17,15 +18,23 @@ pub enum TaskKind {
     Takeoff,
     /// From trimmed flight in ground effect: hold a target height and speed.
     GroundEffect,
+    /// From trimmed flight in ground effect: alight on the water and slow to taxi speed.
+    Landing,
 }
 
 impl TaskKind {
-    /// The name used in task files (`takeoff`, `ground_effect`).
+    /// The name used in task files (`takeoff`, `ground_effect`, `landing`).
     pub fn name(self) -> &'static str {
         match self {
             TaskKind::Takeoff => "takeoff",
             TaskKind::GroundEffect => "ground_effect",
+            TaskKind::Landing => "landing",
         }
+    }
+
+    /// Whether its episodes start in trimmed flight (ground effect, landing).
+    pub fn starts_trimmed(self) -> bool {
+        matches!(self, TaskKind::GroundEffect | TaskKind::Landing)
     }
 }
 
@@ -58,6 +67,10 @@ pub struct TaskConfig {
     /// Noise and latency of the observation (`[sensors]`, [`SensorConfig`]); absent: exact.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensors: Option<SensorConfig>,
+    /// The ranges each episode's craft is drawn from (`[randomize]`, [`RandomizeConfig`]);
+    /// absent: the craft file's craft.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub randomize: Option<RandomizeConfig>,
 }
 
 /// Start distribution: uniform in [lo, hi] for each range, uniform in [−a, a] for each amplitude.
@@ -70,11 +83,12 @@ pub struct StartConfig {
     pub pitch_perturbation_deg: f64,
     /// Pitch-rate perturbation, deg/s.
     pub pitch_rate_perturbation_dps: f64,
-    /// Speed range of the start, m/s: ground effect, the trimmed start's (required); take-off,
-    /// optional: the craft starts moving on the water at its static float attitude (a curriculum).
+    /// Speed range of the start, m/s: ground effect and landing, the trimmed start's (required);
+    /// take-off, optional: the craft starts moving on the water at its static float attitude (a
+    /// curriculum).
     #[serde(default, deserialize_with = "optional_range")]
     pub speed_range_ms: Option<[f64; 2]>,
-    /// Ground effect only: CG-height range of the trimmed start, m.
+    /// Ground effect and landing only: CG-height range of the trimmed start, m.
     #[serde(default, deserialize_with = "optional_range")]
     pub height_range_m: Option<[f64; 2]>,
 }
@@ -84,10 +98,16 @@ pub struct StartConfig {
 #[serde(deny_unknown_fields)]
 pub struct TargetConfig {
     /// Range the per-episode target CG height is drawn from, m (take-off: the band to
-    /// settle in; the target is its middle).
-    #[serde(deserialize_with = "range")]
-    pub height_range_m: [f64; 2],
-    /// Target speed, m/s (take-off: the speed at which the shaping's speed part is full).
+    /// settle in; the target is its middle). Take-off and ground effect only: the landing's
+    /// target is the craft's static float height.
+    #[serde(
+        default,
+        deserialize_with = "optional_range",
+        skip_serializing_if = "Option::is_none"
+    )]
+    pub height_range_m: Option<[f64; 2]>,
+    /// Target speed, m/s (take-off: the speed at which the shaping's speed part is full;
+    /// landing: the taxi speed, ground speed, that ends an episode on the water).
     pub speed_ms: f64,
     /// Ground effect only: the target lies within this distance of the start height, m
     /// (and inside `height_range_m`).
@@ -158,6 +178,17 @@ pub struct SuccessConfig {
     /// Ground effect only: RMS height error over the episode at most this, m.
     #[serde(default)]
     pub max_height_rmse_m: Option<f64>,
+    /// Landing only: the sink rate at touchdown (into the water under the hull) at most this, m/s.
+    #[serde(default)]
+    pub max_touchdown_sink_ms: Option<f64>,
+    /// Landing only: the trim at touchdown (pitch against the water under the hull) inside
+    /// [low, high], deg: the hull's safe band.
+    #[serde(default, deserialize_with = "optional_range")]
+    pub touchdown_pitch_deg: Option<[f64; 2]>,
+    /// Landing only: after touchdown the hull may leave the water for at most this long, s;
+    /// longer is a bounce (no success).
+    #[serde(default)]
+    pub max_bounce_s: Option<f64>,
 }
 
 /// A reward term with a weight only.
@@ -259,6 +290,9 @@ pub struct Band {
 pub struct RewardConfig {
     /// Potential-based shaping γΦ(s′) − Φ(s) (Ng, Harada & Russell 1999).
     pub shaping: Shaping,
+    /// Landing only, once at touchdown: −weight · min((sink rate / scale)², cap) (sink in m/s).
+    #[serde(default)]
+    pub touchdown: Option<Penalty>,
     /// Time in the band or on target.
     #[serde(default)]
     pub band: Option<Band>,
@@ -296,10 +330,6 @@ fn to_pair<E: serde::de::Error>(v: Vec<f64>) -> std::result::Result<[f64; 2], E>
         [lo, hi] => Ok([lo, hi]),
         _ => Err(E::invalid_length(v.len(), &"two numbers [low, high]")),
     }
-}
-
-fn range<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<[f64; 2], D::Error> {
-    to_pair(Vec::<f64>::deserialize(d)?)
 }
 
 fn optional_range<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<Option<[f64; 2]>, D::Error> {
@@ -383,11 +413,11 @@ impl Checker {
             30.0,
         );
         let speed_given = self.kind == TaskKind::Takeoff && s.speed_range_ms.is_some();
-        if speed_given || self.presence("start.speed_range_ms", &s.speed_range_ms, GE) {
+        if speed_given || self.presence("start.speed_range_ms", &s.speed_range_ms, TRIMMED) {
             let lo = if self.kind == TaskKind::Takeoff { 0.0 } else { 1.0 };
             self.range("start.speed_range_ms", s.speed_range_ms.unwrap_or_default(), lo, 200.0);
         }
-        if self.presence("start.height_range_m", &s.height_range_m, GE) {
+        if self.presence("start.height_range_m", &s.height_range_m, TRIMMED) {
             self.range("start.height_range_m", s.height_range_m.unwrap_or_default(), 0.0, 50.0);
         }
     }
@@ -407,6 +437,9 @@ impl StartConfig {
 
 const GE: &[TaskKind] = &[TaskKind::GroundEffect];
 const TAKEOFF: &[TaskKind] = &[TaskKind::Takeoff];
+const LANDING: &[TaskKind] = &[TaskKind::Landing];
+const TRIMMED: &[TaskKind] = &[TaskKind::GroundEffect, TaskKind::Landing];
+const WITH_TARGET_HEIGHTS: &[TaskKind] = &[TaskKind::Takeoff, TaskKind::GroundEffect];
 
 impl TaskConfig {
     /// Validate every field against its range and the kind; the first offence is returned.
@@ -419,7 +452,9 @@ impl TaskConfig {
         c.value("shaping_gamma", self.shaping_gamma, 1e-6, 1.0);
         c.start(&self.start);
         let t = &self.target;
-        c.range("target.height_range_m", t.height_range_m, 0.0, 50.0);
+        if c.presence("target.height_range_m", &t.height_range_m, WITH_TARGET_HEIGHTS) {
+            c.range("target.height_range_m", t.height_range_m.unwrap_or_default(), 0.0, 50.0);
+        }
         c.value("target.speed_ms", t.speed_ms, 1.0, 200.0);
         c.optional("target.max_offset_m", t.max_offset_m, GE, 0.0, 50.0);
         if let Some(tol) = t.height_tolerance_m {
@@ -447,9 +482,33 @@ impl TaskConfig {
         c.optional("success.max_pitch_deg", k.max_pitch_deg, TAKEOFF, 0.0, 90.0);
         c.optional("success.max_pitch_rate_dps", k.max_pitch_rate_dps, TAKEOFF, 0.0, 1000.0);
         c.optional("success.max_height_rmse_m", k.max_height_rmse_m, GE, 0.0, 50.0);
+        c.optional(
+            "success.max_touchdown_sink_ms",
+            k.max_touchdown_sink_ms,
+            LANDING,
+            0.0,
+            100.0,
+        );
+        c.optional("success.max_bounce_s", k.max_bounce_s, LANDING, 0.0, 3600.0);
+        if c.presence("success.touchdown_pitch_deg", &k.touchdown_pitch_deg, LANDING) {
+            c.range(
+                "success.touchdown_pitch_deg",
+                k.touchdown_pitch_deg.unwrap_or_default(),
+                -90.0,
+                90.0,
+            );
+        }
         let r = &self.rewards;
         c.weight("rewards.shaping", r.shaping.weight);
-        c.optional("rewards.shaping.scale_m", r.shaping.scale_m, GE, 1e-6, 50.0);
+        match (self.kind, r.shaping.scale_m) {
+            // The landing's potential is optional: its scale only when given.
+            (TaskKind::Landing, Some(v)) => c.value("rewards.shaping.scale_m", v, 1e-6, 50.0),
+            (TaskKind::Landing, None) => {}
+            _ => c.optional("rewards.shaping.scale_m", r.shaping.scale_m, GE, 1e-6, 50.0),
+        }
+        if r.touchdown.is_some() && c.presence("rewards.touchdown", &r.touchdown, LANDING) {
+            c.penalty("rewards.touchdown", &r.touchdown);
+        }
         if let Some(b) = &r.band {
             c.weight("rewards.band", b.weight);
             c.optional("rewards.band.tolerance_m", b.tolerance_m, GE, 0.0, 50.0);
@@ -476,6 +535,9 @@ impl TaskConfig {
             c.errors.push(e);
         }
         if let Some(Err(e)) = self.sensors.as_ref().map(SensorConfig::validate) {
+            c.errors.push(e);
+        }
+        if let Some(Err(e)) = self.randomize.as_ref().map(RandomizeConfig::validate) {
             c.errors.push(e);
         }
         c.errors.into_iter().next().map_or(Ok(()), |e| Err(e.task()))
@@ -518,7 +580,7 @@ impl TaskConfig {
         ))
     }
 
-    /// Ground effect: the start ranges (speed m/s, height m); `None` for the take-off.
+    /// Ground effect and landing: the start ranges (speed m/s, height m); `None` for the take-off.
     pub fn trimmed_start(&self) -> Option<([f64; 2], [f64; 2])> {
         self.start.speed_range_ms.zip(self.start.height_range_m)
     }
@@ -536,7 +598,7 @@ pub struct ShippedTask {
 }
 
 /// The task files shipped with the library.
-pub const SHIPPED: [ShippedTask; 5] = [
+pub const SHIPPED: [ShippedTask; 6] = [
     ShippedTask {
         name: "takeoff",
         env_id: "WiSE-TakeOff-v0",
@@ -561,6 +623,11 @@ pub const SHIPPED: [ShippedTask; 5] = [
         name: "ground_effect_rough",
         env_id: "WiSE-GroundEffectRough-v0",
         text: include_str!("../../tasks/ground_effect_rough.toml"),
+    },
+    ShippedTask {
+        name: "landing",
+        env_id: "WiSE-Landing-v0",
+        text: include_str!("../../tasks/landing.toml"),
     },
 ];
 
@@ -615,7 +682,7 @@ mod tests {
 
     #[test]
     fn unknown_task_names_the_argument() {
-        let e = TaskConfig::load("landing").unwrap_err();
+        let e = TaskConfig::load("hovering").unwrap_err();
         assert!(matches!(e, WiseError::InvalidArgument { ref argument, .. } if argument == "task"));
     }
 }

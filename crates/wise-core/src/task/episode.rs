@@ -35,6 +35,35 @@ pub enum Reason {
     TimeLimit = 8,
     /// The hull stayed in the water longer than the task allows (in flight).
     WaterContact = 9,
+    /// Landing: slowed to taxi speed on the water after a touchdown outside the success
+    /// criteria or a bounce (an end, neither a success nor a crash).
+    Landed = 10,
+}
+
+impl Reason {
+    /// Every reason, in code order.
+    pub const ALL: [Reason; 11] = [
+        Reason::None,
+        Reason::Success,
+        Reason::NoseDive,
+        Reason::Porpoising,
+        Reason::WaterImpact,
+        Reason::PitchLimit,
+        Reason::LeftGroundEffect,
+        Reason::NonFinite,
+        Reason::TimeLimit,
+        Reason::WaterContact,
+        Reason::Landed,
+    ];
+
+    /// Whether it is a failure: an end that is neither a success, the time limit nor a landing
+    /// short of the success criteria.
+    pub fn is_failure(self) -> bool {
+        !matches!(
+            self,
+            Reason::None | Reason::Success | Reason::TimeLimit | Reason::Landed
+        )
+    }
 }
 
 /// The reward terms of one control step, by name; [`RewardTerms::to_array`] gives them in
@@ -61,10 +90,12 @@ pub struct RewardTerms {
     pub success: f64,
     /// Failure penalty.
     pub crash: f64,
+    /// Landing: the touchdown's sink-rate penalty.
+    pub touchdown: f64,
 }
 
 /// Names of the reward terms, in the order of [`RewardTerms::to_array`].
-pub const TERM_NAMES: [&str; 10] = [
+pub const TERM_NAMES: [&str; 11] = [
     "shaping",
     "band",
     "height_error",
@@ -75,6 +106,7 @@ pub const TERM_NAMES: [&str; 10] = [
     "hull_wet",
     "success",
     "crash",
+    "touchdown",
 ];
 
 impl RewardTerms {
@@ -91,6 +123,7 @@ impl RewardTerms {
             self.hull_wet,
             self.success,
             self.crash,
+            self.touchdown,
         ]
     }
 
@@ -101,7 +134,7 @@ impl RewardTerms {
 }
 
 /// Names of the episode summary entries (valid when the episode ends).
-pub const EPISODE_NAMES: [&str; 9] = [
+pub const EPISODE_NAMES: [&str; 11] = [
     "return",
     "length",
     "liftoff_time",
@@ -111,7 +144,14 @@ pub const EPISODE_NAMES: [&str; 9] = [
     "control_effort",
     "touched_water",
     "wet_time",
+    "touchdown_sink_rate",
+    "touchdown_pitch_deg",
 ];
+
+/// The lower edge of a take-off's band (`target.height_range_m`, required for the take-off).
+fn tr_lo(cfg: &TaskConfig) -> f64 {
+    cfg.target.height_range_m.unwrap_or_default()[0]
+}
 
 /// Lift-off height of the take-off task, m (the paper's definition: the CG at 1 m).
 pub const LIFTOFF_HEIGHT_M: f64 = 1.0;
@@ -127,6 +167,16 @@ pub struct Episode {
     pub target_height: f64,
     /// Lift-off (h ≥ [`LIFTOFF_HEIGHT_M`]) reached, with its time (s) and distance (m).
     pub liftoff: Option<(f64, f64)>,
+    /// Landing: the touchdown (the hull's first contact with the water), with its sink rate
+    /// (m/s, into the water under the hull) and trim (rad, against that water).
+    pub touchdown: Option<(f64, f64)>,
+    /// Landing: the touchdown met the success criteria.
+    pub clean_touchdown: bool,
+    /// Landing: the hull left the water for longer than `success.max_bounce_s` after touchdown.
+    pub bounced: bool,
+    /// Landing: time with the hull clear of the water since the last contact after
+    /// touchdown, s.
+    pub dry_time: f64,
     /// Time held inside the success band, s.
     pub hold: f64,
     /// Φ at the current state.
@@ -162,14 +212,23 @@ impl Episode {
             uni(-sc.pitch_perturbation_deg, sc.pitch_perturbation_deg).to_radians(),
             uni(-sc.pitch_rate_perturbation_dps, sc.pitch_rate_perturbation_dps).to_radians(),
         );
-        let tr = cfg.target.height_range_m;
+        let tr = cfg.target.height_range_m.unwrap_or_default();
         let s = match (cfg.kind, sc.speed_range_ms.zip(sc.height_range_m)) {
-            (TaskKind::GroundEffect, Some((vr, hr))) => {
+            (TaskKind::GroundEffect | TaskKind::Landing, Some((vr, hr))) => {
                 let v = uni(vr[0], vr[1]);
                 let h = uni(hr[0], hr[1]);
-                let d = cfg.target.max_offset_m.unwrap_or(0.0);
-                let (lo, hi) = ((h - d).max(tr[0]), (h + d).min(tr[1]));
-                self.target_height = if lo <= hi { uni(lo, hi) } else { uni(tr[0], tr[1]) };
+                self.target_height = if cfg.kind == TaskKind::Landing {
+                    // The water: the CG's height floating at rest.
+                    model.craft.static_float.height
+                } else {
+                    let d = cfg.target.max_offset_m.unwrap_or(0.0);
+                    let (lo, hi) = ((h - d).max(tr[0]), (h + d).min(tr[1]));
+                    if lo <= hi {
+                        uni(lo, hi)
+                    } else {
+                        uni(tr[0], tr[1])
+                    }
+                };
                 let mut s = crate::trim::trim(model, v, h).map(|p| p.state).unwrap_or(*fallback);
                 s[H] += dh;
                 s[THETA] += dth;
@@ -245,13 +304,14 @@ impl Episode {
                     }
                     // v0: rises from the float to the band's floor, then stays full.
                     None => {
-                        let band_lo = cfg.target.height_range_m[0];
+                        let band_lo = tr_lo(cfg);
                         ((s[H] - h_f) / (band_lo - h_f)).clamp(0.0, 1.0)
                     }
                 };
                 sh.weight * 0.5 * (speed + height)
             }
-            TaskKind::GroundEffect => {
+            // Ground effect: the height error; landing: the height above the float.
+            TaskKind::GroundEffect | TaskKind::Landing => {
                 let scale = sh.scale_m.unwrap_or(1.0);
                 -sh.weight * ((s[H] - self.target_height).abs() / scale).min(1.0)
             }
@@ -312,6 +372,7 @@ impl Episode {
         let flying = match cfg.kind {
             TaskKind::Takeoff => self.liftoff.is_some(),
             TaskKind::GroundEffect => true,
+            TaskKind::Landing => self.touchdown.is_none(),
         };
         self.contact_time = if in_water && flying {
             self.contact_time + dt
@@ -335,15 +396,41 @@ impl Episode {
         } else {
             Reason::None
         };
-        let err = s[H] - self.target_height;
         let mut terms = RewardTerms::default();
-        let mut success = false;
+        let mut landed = false;
+        if cfg.kind == TaskKind::Landing {
+            let k = &cfg.success;
+            if in_water && flying {
+                let sink = -sink_climb;
+                self.touchdown = Some((sink, trim));
+                let band = k.touchdown_pitch_deg.unwrap_or([-90.0, 90.0]);
+                self.clean_touchdown = sink <= k.max_touchdown_sink_ms.unwrap_or(f64::INFINITY)
+                    && trim >= band[0].to_radians()
+                    && trim <= band[1].to_radians();
+                if let Some(p) = &r.touchdown {
+                    terms.touchdown = p.over(sink, 1.0);
+                }
+            } else if self.touchdown.is_some() {
+                self.dry_time = if in_water { 0.0 } else { self.dry_time + dt };
+                if self.dry_time > k.max_bounce_s.unwrap_or(f64::INFINITY) + 1e-9 {
+                    self.bounced = true;
+                }
+            }
+            landed = reason == Reason::None && self.touchdown.is_some() && in_water && v <= cfg.target.speed_ms;
+        }
+        let reason = match reason {
+            Reason::None if landed && self.clean_touchdown && !self.bounced => Reason::Success,
+            Reason::None if landed => Reason::Landed,
+            r => r,
+        };
+        let err = s[H] - self.target_height;
+        let mut success = reason == Reason::Success;
         match cfg.kind {
             TaskKind::Takeoff => {
                 let k = &cfg.success;
                 let band = match cfg.target.height_tolerance_m {
                     Some(tol) => [self.target_height - tol, self.target_height + tol],
-                    None => cfg.target.height_range_m,
+                    None => [tr_lo(cfg), cfg.target.height_range_m.unwrap_or_default()[1]],
                 };
                 let attitude_ok = theta.abs() <= k.max_pitch_deg.unwrap_or(90.0).to_radians()
                     && q.abs() <= k.max_pitch_rate_dps.unwrap_or(1000.0).to_radians();
@@ -361,6 +448,7 @@ impl Episode {
                     }
                 }
             }
+            TaskKind::Landing => {}
         }
         // The take-off charges the height error only once airborne and clear of the water
         // (on the water it is the hull's cost, `hull_wet`, that counts).
@@ -398,8 +486,8 @@ impl Episode {
             }
             self.touched_water = true;
         }
-        let failed = reason != Reason::None;
-        let terminated = failed || success;
+        let failed = reason.is_failure();
+        let terminated = failed || success || reason == Reason::Landed;
         // Potential-based shaping: the absorbing terminal state has Φ = 0.
         let phi = if terminated {
             0.0
@@ -427,7 +515,7 @@ impl Episode {
             (true, _, _) => reason,
             (_, true, _) => Reason::Success,
             (_, _, true) => Reason::TimeLimit,
-            _ => Reason::None,
+            _ => reason,
         };
         (terms, terminated, truncated, reason)
     }
@@ -435,7 +523,7 @@ impl Episode {
     /// Whether the ending episode counts as a success (`reason` from [`Episode::step`]).
     pub fn is_success(&self, cfg: &TaskConfig, reason: Reason) -> bool {
         match cfg.kind {
-            TaskKind::Takeoff => reason == Reason::Success,
+            TaskKind::Takeoff | TaskKind::Landing => reason == Reason::Success,
             TaskKind::GroundEffect => {
                 reason == Reason::TimeLimit
                     && !self.touched_water
@@ -457,6 +545,7 @@ impl Episode {
     pub fn summary(&self) -> [f64; EPISODE_NAMES.len()] {
         let n = self.steps.max(1) as f64;
         let (lt, lx) = self.liftoff.unwrap_or((f64::NAN, f64::NAN));
+        let (sink, trim) = self.touchdown.unwrap_or((f64::NAN, f64::NAN));
         [
             self.ret,
             self.steps as f64,
@@ -467,6 +556,8 @@ impl Episode {
             self.effort / n,
             if self.touched_water { 1.0 } else { 0.0 },
             self.wet_time,
+            sink,
+            trim.to_degrees(),
         ]
     }
 }
