@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use crate::aero::{body_coefficients, AeroInput};
+use crate::aero::{body_coefficients_sc, AeroInput};
 use crate::craft::Craft;
 use crate::environment::Environment;
 use crate::hydro::strip::AddedMass;
@@ -196,15 +196,20 @@ impl Model {
             ..ForceBreakdown::default()
         };
         if env.air_density > 0.0 && airspeed > 0.0 {
-            let c = craft.aero.coefficients(&AeroInput {
-                alpha,
-                airspeed,
-                q: s[Q],
-                height: wing_height,
-                elevator: s[ELEVATOR],
-            });
+            // sin α and cos α of the air-relative velocity, without trigonometry.
+            let alpha_sc = (wa / airspeed, ua / airspeed);
+            let c = craft.aero.coefficients_sc(
+                &AeroInput {
+                    alpha,
+                    airspeed,
+                    q: s[Q],
+                    height: wing_height,
+                    elevator: s[ELEVATOR],
+                },
+                alpha_sc,
+            );
             let qs = 0.5 * env.air_density * airspeed * airspeed * craft.wing_area() * var.aero_factor;
-            let (ca, cn) = body_coefficients(c.cl, c.cd, alpha);
+            let (ca, cn) = body_coefficients_sc(c.cl, c.cd, alpha_sc);
             out.aero = BodyForce {
                 fx: qs * ca,
                 fz: qs * cn,

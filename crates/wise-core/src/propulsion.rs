@@ -27,8 +27,9 @@ pub enum ThrustLaw {
     },
 }
 
-/// Newton steps of the momentum equation; from the upper bound it starts at, the error after
-/// six is below 1e-12 of v over 0 ≤ V ≤ 100 m/s for any craft file's disk loading.
+/// Most Newton steps of the momentum equation: from the upper bound it starts at, the error after
+/// six is below 1e-12 of v over 0 ≤ V ≤ 100 m/s for any craft file's disk loading; it stops sooner
+/// once a step is below 1e-12 of v (the next would be at rounding).
 const MOMENTUM_NEWTON_STEPS: usize = 6;
 
 /// The engine and propellers of a craft.
@@ -91,15 +92,24 @@ impl Propulsion {
                 // f(w) = k w (V + w)² − P is increasing and convex in w ≥ 0, and both the static
                 // induced velocity (P/k)^{1/3} and P/(k V²) bound its root from above, so Newton
                 // from the smaller of the two falls monotonically onto it.
-                let mut w = (p / k).cbrt();
-                if v > 0.0 {
-                    w = w.min(p / (k * v * v));
-                }
+                // The smaller bound without a cube root where it is not the smaller:
+                // P/(k V²) < (P/k)^{1/3} exactly when P/k < V³ (flight and fast planing).
+                let pk = p / k;
+                let mut w = if v > 0.0 && pk < v * v * v {
+                    pk / (v * v)
+                } else {
+                    pk.cbrt()
+                };
                 for _ in 0..MOMENTUM_NEWTON_STEPS {
                     let s = v + w;
                     let f = k * w * s * s - p;
                     let df = k * s * (s + 2.0 * w);
-                    w -= f / df;
+                    let step = f / df;
+                    w -= step;
+                    // Quadratic convergence: a step this small leaves w at its root to rounding.
+                    if step.abs() <= 1e-12 * w {
+                        break;
+                    }
                 }
                 p / (v + w)
             }

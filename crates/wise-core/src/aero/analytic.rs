@@ -3,7 +3,7 @@
 //! and the pitch damping it brings.
 
 use super::ground_effect::GroundEffect;
-use super::stall::{flat_plate, separation_weight};
+use super::stall::{flat_plate, flat_plate_sc, Separation};
 use super::{AeroCoefficients, AeroInput};
 use crate::craft::config::{TailConfig, WingConfig};
 use std::f64::consts::PI;
@@ -23,19 +23,26 @@ pub fn helmbold_slope(section_slope: f64, aspect_ratio: f64) -> f64 {
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnalyticAero {
     chord: f64,
-    aspect_ratio: f64,
-    incidence: f64,
+    /// 1/c, 1/m.
+    inv_chord: f64,
     /// (sin, cos) of the incidence.
     incidence_sin_cos: (f64, f64),
-    zero_lift_alpha: f64,
-    section_slope: f64,
-    oswald: f64,
+    /// i − α₀: the wing's angle from zero lift is α + this, rad.
+    alpha_w_offset: f64,
+    /// The free-air lift slope of the wing (Helmbold), 1/rad.
+    wing_slope_free: f64,
+    /// The wing's induced-drag factor in free air, 1/(π e A).
+    wing_induced: f64,
     cd0: f64,
     cm0: f64,
     ac_x: f64,
     ac_z: f64,
-    stall_alpha: f64,
-    stall_sharpness: f64,
+    /// The wing's separation weight (its stall angle and sharpness).
+    wing_separation: Separation,
+    /// (sin, cos) of incidence − zero-lift angle: α_w from α by the angle sum.
+    wing_offset_sin_cos: (f64, f64),
+    /// The tail's separation weight.
+    tail_separation: Separation,
     ground_effect: GroundEffect,
     cmq_wing: f64,
     tail_ratio: f64,
@@ -43,11 +50,11 @@ pub struct AnalyticAero {
     tail_z: f64,
     tail_incidence: f64,
     tail_slope: f64,
-    tail_aspect_ratio: f64,
-    tail_oswald: f64,
-    downwash_factor: f64,
+    /// The tail's induced-drag factor, 1/(π e_t A_t).
+    tail_induced: f64,
+    /// Downwash per unit of φ C_L, k_ε 2/(π A).
+    downwash_gain: f64,
     elevator_effectiveness: f64,
-    tail_stall_alpha: f64,
 }
 
 /// Parts of the analytic model's answer, for reports and plots.
@@ -70,20 +77,21 @@ pub struct AnalyticBreakdown {
 impl AnalyticAero {
     /// Build from the wing and tail sections of a validated craft file.
     pub fn new(w: &WingConfig, t: &TailConfig) -> Self {
+        let aspect_ratio = w.span_m * w.span_m / w.area_m2;
         AnalyticAero {
             chord: w.chord_m,
-            aspect_ratio: w.span_m * w.span_m / w.area_m2,
-            incidence: w.incidence_deg.to_radians(),
+            inv_chord: 1.0 / w.chord_m,
             incidence_sin_cos: w.incidence_deg.to_radians().sin_cos(),
-            zero_lift_alpha: w.zero_lift_alpha_deg.to_radians(),
-            section_slope: w.section_lift_slope_per_rad,
-            oswald: w.oswald,
+            alpha_w_offset: w.incidence_deg.to_radians() - w.zero_lift_alpha_deg.to_radians(),
+            wing_slope_free: helmbold_slope(w.section_lift_slope_per_rad, aspect_ratio),
+            wing_induced: 1.0 / (PI * w.oswald * aspect_ratio),
             cd0: w.cd0,
             cm0: w.cm0,
             ac_x: w.ac_x_m,
             ac_z: w.ac_z_m,
-            stall_alpha: w.stall_alpha_deg.to_radians(),
-            stall_sharpness: w.stall_sharpness_per_rad,
+            wing_separation: Separation::new(w.stall_alpha_deg.to_radians(), w.stall_sharpness_per_rad),
+            wing_offset_sin_cos: (w.incidence_deg - w.zero_lift_alpha_deg).to_radians().sin_cos(),
+            tail_separation: Separation::new(t.stall_alpha_deg.to_radians(), w.stall_sharpness_per_rad),
             ground_effect: GroundEffect::new(&w.ground_effect),
             cmq_wing: w.cmq_wing,
             tail_ratio: t.efficiency * t.area_m2 / w.area_m2,
@@ -91,11 +99,9 @@ impl AnalyticAero {
             tail_z: t.z_m,
             tail_incidence: t.incidence_deg.to_radians(),
             tail_slope: helmbold_slope(t.section_lift_slope_per_rad, t.aspect_ratio),
-            tail_aspect_ratio: t.aspect_ratio,
-            tail_oswald: t.oswald,
-            downwash_factor: t.downwash_factor,
+            tail_induced: 1.0 / (PI * t.oswald * t.aspect_ratio),
+            downwash_gain: t.downwash_factor * 2.0 / (PI * aspect_ratio),
             elevator_effectiveness: t.elevator_effectiveness,
-            tail_stall_alpha: t.stall_alpha_deg.to_radians(),
         }
     }
 
@@ -107,45 +113,49 @@ impl AnalyticAero {
 
     /// Coefficients with their parts.
     pub fn breakdown(&self, inp: &AeroInput) -> AnalyticBreakdown {
+        self.breakdown_sc(inp, inp.alpha.sin_cos())
+    }
+
+    /// As [`Self::breakdown`], with (sin α, cos α) of `inp.alpha` given.
+    #[inline]
+    pub fn breakdown_sc(&self, inp: &AeroInput, (sa, ca): (f64, f64)) -> AnalyticBreakdown {
         let ge = &self.ground_effect;
-        let (sa, ca) = inp.alpha.sin_cos();
         // sin(α + i) of the chord, from sin α and cos α (needed below anyway).
         let sin_chord = sa * self.incidence_sin_cos.1 + ca * self.incidence_sin_cos.0;
-        let h_c = ge.height_at_sin(inp.height / self.chord, sin_chord);
+        let h_c = ge.height_at_sin(inp.height * self.inv_chord, sin_chord);
         let phi = ge.induced_drag_factor(h_c);
         let k_lift = ge.lift_factor(h_c);
         // Wing: the free-air slope (Helmbold) raised by the one ground-effect lift factor
         // (span and chord effects together, fitted to the lattice; ground_effect.rs).
-        let slope = helmbold_slope(self.section_slope, self.aspect_ratio) * k_lift;
-        let alpha_w = inp.alpha + self.incidence - self.zero_lift_alpha;
+        let slope = self.wing_slope_free * k_lift;
+        let alpha_w = inp.alpha + self.alpha_w_offset;
         let cl_attached = slope * alpha_w;
-        let sep = separation_weight(alpha_w, self.stall_alpha, self.stall_sharpness);
-        let (plate_cl, plate_cd) = flat_plate(alpha_w);
+        let sep = self.wing_separation.weight(alpha_w);
+        // sin and cos of α_w = α + (i − α₀) by the angle sum, from those of α.
+        let (so, co) = self.wing_offset_sin_cos;
+        let (plate_cl, plate_cd) = flat_plate_sc((sa * co + ca * so, ca * co - sa * so));
         let wing_cl = (1.0 - sep) * cl_attached + sep * plate_cl;
-        let wing_cd = self.cd0
-            + (1.0 - sep) * phi * cl_attached * cl_attached / (PI * self.oswald * self.aspect_ratio)
-            + sep * plate_cd;
+        let wing_cd = self.cd0 + (1.0 - sep) * phi * cl_attached * cl_attached * self.wing_induced + sep * plate_cd;
         // Tail: downwash from the wing's lift, cut near the surface by the image vortices.
-        let downwash = self.downwash_factor * phi * 2.0 * wing_cl / (PI * self.aspect_ratio);
-        let v = inp.airspeed.max(MIN_RATE_AIRSPEED);
+        let downwash = self.downwash_gain * phi * wing_cl;
+        let inv_v = 1.0 / inp.airspeed.max(MIN_RATE_AIRSPEED);
         let alpha_t = inp.alpha + self.tail_incidence - downwash
             + self.elevator_effectiveness * inp.elevator
-            + (inp.q * -self.tail_x / v).atan();
+            + (inp.q * -self.tail_x * inv_v).atan();
         let tail_attached = self.tail_slope * alpha_t;
-        let sep_t = separation_weight(alpha_t, self.tail_stall_alpha, self.stall_sharpness);
+        let sep_t = self.tail_separation.weight(alpha_t);
         let (plate_cl_t, plate_cd_t) = flat_plate(alpha_t);
         let tail_cl = (1.0 - sep_t) * tail_attached + sep_t * plate_cl_t;
-        let tail_cd = (1.0 - sep_t) * tail_attached * tail_attached / (PI * self.tail_oswald * self.tail_aspect_ratio)
-            + sep_t * plate_cd_t;
+        let tail_cd = (1.0 - sep_t) * tail_attached * tail_attached * self.tail_induced + sep_t * plate_cd_t;
         // Moments about the CG from each force at its point: M = z F_x − x F_z.
         // Body-axis coefficients (paper eqs. 5–6) of each surface.
         let (wx, wz) = (wing_cl * sa - wing_cd * ca, -wing_cl * ca - wing_cd * sa);
         let (tx, tz) = (tail_cl * sa - tail_cd * ca, -tail_cl * ca - tail_cd * sa);
-        let q_hat = inp.q * self.chord / (2.0 * v);
+        let q_hat = inp.q * (0.5 * self.chord) * inv_v;
         let cm = self.cm0
             + ge.pitch_increment(h_c, wing_cl)
-            + (self.ac_z * wx - self.ac_x * wz) / self.chord
-            + self.tail_ratio * (self.tail_z * tx - self.tail_x * tz) / self.chord
+            + (self.ac_z * wx - self.ac_x * wz) * self.inv_chord
+            + self.tail_ratio * (self.tail_z * tx - self.tail_x * tz) * self.inv_chord
             + self.cmq_wing * q_hat;
         AnalyticBreakdown {
             total: AeroCoefficients {

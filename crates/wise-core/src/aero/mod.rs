@@ -50,17 +50,23 @@ impl AeroModel {
     /// Coefficients at a flight condition.
     #[inline]
     pub fn coefficients(&self, inp: &AeroInput) -> AeroCoefficients {
+        self.coefficients_sc(inp, inp.alpha.sin_cos())
+    }
+
+    /// As [`Self::coefficients`], with (sin α, cos α) of `inp.alpha` given (the caller has them
+    /// as w/V and u/V of the air-relative velocity, without a sine or cosine).
+    #[inline]
+    pub fn coefficients_sc(&self, inp: &AeroInput, alpha_sin_cos: (f64, f64)) -> AeroCoefficients {
         match self {
-            AeroModel::Analytic(m) => m.coefficients(inp),
+            AeroModel::Analytic(m) => m.breakdown_sc(inp, alpha_sin_cos).total,
             AeroModel::Table(m) => m.coefficients(inp),
         }
     }
 }
 
-/// Body-axis force coefficients from wind-axis ones (paper eqs. 5–6):
+/// Body-axis force coefficients from wind-axis ones (paper eqs. 5–6), from (sin α, cos α):
 /// C_A = C_L sinα − C_D cosα, C_N = −C_L cosα − C_D sinα.
 #[inline]
-pub fn body_coefficients(cl: f64, cd: f64, alpha: f64) -> (f64, f64) {
-    let (s, c) = alpha.sin_cos();
+pub fn body_coefficients_sc(cl: f64, cd: f64, (s, c): (f64, f64)) -> (f64, f64) {
     (cl * s - cd * c, -cl * c - cd * s)
 }

@@ -24,7 +24,8 @@ use crate::weather::{hull_water_plane, relative_to_plane, Local};
 use friction::schoenherr_cf;
 use hydrostatics::Immersion;
 use planing::{
-    savitsky_with_buoyancy, shuford_buoyant_lift, wetted_beam, wetted_lengths, PlaningInput, SHUFORD_TRIM_DEG,
+    savitsky_blended, shuford_buoyant_lift_at, wetted_beam_at, wetted_lengths_at, PlaningInput, VeeAngles,
+    SHUFORD_TRIM_DEG,
 };
 
 /// How the water forces are modelled.
@@ -389,12 +390,13 @@ fn planing_forebody(
     let theta = s[THETA];
     let draft = -(s[H] + hull.step_x * st - hull.step_z * ct);
     let tau = (theta + hull.bottom_angle).max(planing::validity::TRIM_MIN_DEG.to_radians());
-    let (lk, lc) = wetted_lengths(draft, tau, hull.beam, hull.deadrise);
+    let angles = VeeAngles::with_tan_deadrise(tau, hull.tan_deadrise);
+    let (lk, lc) = wetted_lengths_at(draft, &angles, hull.beam);
     let lk = lk.min(craft.config.hull.forebody_length_m);
     let lc = lc.min(lk);
     // The beam the surface planes on: the hull's with the chines wet, the spray root's width
     // at the step with them dry.
-    let beam = wetted_beam(lk, tau, hull.beam, hull.deadrise);
+    let beam = wetted_beam_at(lk, &angles, hull.beam);
     if lk <= 0.0 || beam <= 0.0 {
         return (BodyForce::default(), BodyForce::default(), 0.0, 0.0, 0.0);
     }
@@ -416,22 +418,17 @@ fn planing_forebody(
         roughness: craft.config.hull.roughness_allowance,
         heave_angle_deg,
     };
-    let mut f = savitsky_with_buoyancy(&inp, None);
+    // At low trim the buoyant lift blends into Shuford's prism (one Savitsky evaluation).
     let shuford_share = 1.0 - smoothstep(inp.trim_deg, SHUFORD_TRIM_DEG - 1.0, SHUFORD_TRIM_DEG + 1.0);
-    if shuford_share > 0.0 {
-        let lam_c = lambda.min(planing::validity::LAMBDA_MAX) / lambda;
-        let sh = shuford_buoyant_lift(
-            lk * lam_c,
-            lc * lam_c,
-            tau,
-            beam,
-            hull.deadrise,
-            env.water_density,
-            env.gravity,
-        );
-        let mixed = (1.0 - shuford_share) * f.lift_buoyant + shuford_share * sh;
-        f = savitsky_with_buoyancy(&inp, Some(mixed));
-    }
+    let f = savitsky_blended(&inp, |savitsky_buoyant| {
+        if shuford_share > 0.0 {
+            let lam_c = lambda.min(planing::validity::LAMBDA_MAX) / lambda;
+            let sh = shuford_buoyant_lift_at(lk * lam_c, lc * lam_c, &angles, beam, env.water_density, env.gravity);
+            (1.0 - shuford_share) * savitsky_buoyant + shuford_share * sh
+        } else {
+            savitsky_buoyant
+        }
+    });
     let x_cp = hull.step_x + f.cp_from_step * cb;
     let z_cp = hull.step_z - f.cp_from_step * sb;
     let pressure = BodyForce::from_earth_sc(-f.pressure_drag, f.lift, x_cp, z_cp, st, ct);

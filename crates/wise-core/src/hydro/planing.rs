@@ -194,10 +194,51 @@ pub fn dynamic_lift_coefficient(trim_deg: f64, lambda: f64) -> f64 {
 /// pile-up factor π/2). `trim` and `deadrise` in rad.
 #[inline]
 pub fn dry_chine_length(trim: f64, beam: f64, deadrise: f64) -> f64 {
-    if trim <= 0.0 {
+    dry_chine_length_at(&VeeAngles::new(trim, deadrise), beam)
+}
+
+/// The trigonometry of a vee surface at one trim τ (rad) and deadrise β: made once per
+/// evaluation and handed to the `_at` forms of the geometry below, which take no sine,
+/// cosine or tangent of their own.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct VeeAngles {
+    /// Trim τ, rad.
+    pub trim: f64,
+    /// sin τ.
+    pub sin_trim: f64,
+    /// cos τ.
+    pub cos_trim: f64,
+    /// tan β.
+    pub tan_deadrise: f64,
+}
+
+impl VeeAngles {
+    /// At trim `trim` and deadrise `deadrise` (rad).
+    #[inline]
+    pub fn new(trim: f64, deadrise: f64) -> Self {
+        Self::with_tan_deadrise(trim, deadrise.tan())
+    }
+
+    /// At trim `trim` (rad), with tan β given (a hull has it).
+    #[inline]
+    pub fn with_tan_deadrise(trim: f64, tan_deadrise: f64) -> Self {
+        let (sin_trim, cos_trim) = trim.sin_cos();
+        VeeAngles {
+            trim,
+            sin_trim,
+            cos_trim,
+            tan_deadrise,
+        }
+    }
+}
+
+/// [`dry_chine_length`] at the angles `a`: b tanβ cosτ /(π sinτ).
+#[inline]
+pub fn dry_chine_length_at(a: &VeeAngles, beam: f64) -> f64 {
+    if a.trim <= 0.0 {
         return f64::INFINITY;
     }
-    beam * deadrise.tan() / (std::f64::consts::PI * trim.tan())
+    beam * a.tan_deadrise * a.cos_trim / (std::f64::consts::PI * a.sin_trim)
 }
 
 /// Wetted beam at the transom of a vee surface whose keel is wetted over `lk` (m), at trim
@@ -216,7 +257,13 @@ pub fn dry_chine_length(trim: f64, beam: f64, deadrise: f64) -> f64 {
 /// scales with d.
 #[inline]
 pub fn wetted_beam(lk: f64, trim: f64, beam: f64, deadrise: f64) -> f64 {
-    let xs = dry_chine_length(trim, beam, deadrise);
+    wetted_beam_at(lk, &VeeAngles::new(trim, deadrise), beam)
+}
+
+/// [`wetted_beam`] at the angles `a`.
+#[inline]
+pub fn wetted_beam_at(lk: f64, a: &VeeAngles, beam: f64) -> f64 {
+    let xs = dry_chine_length_at(a, beam);
     if lk <= 0.0 {
         0.0
     } else if xs > lk {
@@ -231,12 +278,17 @@ pub fn wetted_beam(lk: f64, trim: f64, beam: f64, deadrise: f64) -> f64 {
 /// l_k = draft / sinτ, l_k − l_c = b tanβ /(π tanτ) (eq. 18), l_c ≥ 0.
 #[inline]
 pub fn wetted_lengths(keel_draft: f64, trim: f64, beam: f64, deadrise: f64) -> (f64, f64) {
-    if keel_draft <= 0.0 || trim <= 0.0 {
+    wetted_lengths_at(keel_draft, &VeeAngles::new(trim, deadrise), beam)
+}
+
+/// [`wetted_lengths`] at the angles `a`.
+#[inline]
+pub fn wetted_lengths_at(keel_draft: f64, a: &VeeAngles, beam: f64) -> (f64, f64) {
+    if keel_draft <= 0.0 || a.trim <= 0.0 {
         return (0.0, 0.0);
     }
-    let (st, ct) = trim.sin_cos();
-    let lk = keel_draft / st;
-    let lc = (lk - beam * deadrise.tan() * ct / (std::f64::consts::PI * st)).max(0.0);
+    let lk = keel_draft / a.sin_trim;
+    let lc = (lk - dry_chine_length_at(a, beam)).max(0.0);
     (lk, lc)
 }
 
@@ -245,8 +297,15 @@ pub fn wetted_lengths(keel_draft: f64, trim: f64, beam: f64, deadrise: f64) -> (
 /// (the volume behind eq. 28 of the paper).
 #[inline]
 pub fn shuford_buoyant_lift(lk: f64, lc: f64, trim: f64, beam: f64, deadrise: f64, rho: f64, g: f64) -> f64 {
-    let vol = 0.5 * beam * lc * lc * trim.tan() + beam * beam * deadrise.tan() * (lk + 2.0 * lc) / 12.0;
-    rho * g * vol * trim.cos()
+    shuford_buoyant_lift_at(lk, lc, &VeeAngles::new(trim, deadrise), beam, rho, g)
+}
+
+/// [`shuford_buoyant_lift`] at the angles `a`.
+#[inline]
+pub fn shuford_buoyant_lift_at(lk: f64, lc: f64, a: &VeeAngles, beam: f64, rho: f64, g: f64) -> f64 {
+    let tan_trim = a.sin_trim / a.cos_trim;
+    let vol = 0.5 * beam * lc * lc * tan_trim + beam * beam * a.tan_deadrise * (lk + 2.0 * lc) / 12.0;
+    rho * g * vol * a.cos_trim
 }
 
 /// Savitsky's lift, drag and centre of pressure for a vee planing surface of beam `beam`
@@ -262,6 +321,13 @@ pub fn savitsky(inp: &PlaningInput) -> PlaningForces {
 /// when given (the low-trim Shuford blend). The deadrise correction is shared in
 /// proportion between the dynamic and buoyant parts.
 pub fn savitsky_with_buoyancy(inp: &PlaningInput, buoyant_lift: Option<f64>) -> PlaningForces {
+    savitsky_blended(inp, |savitsky_buoyant| buoyant_lift.unwrap_or(savitsky_buoyant))
+}
+
+/// As [`savitsky`], with the buoyant part of the lift replaced by `buoyant(savitsky's)` (N):
+/// one evaluation where a blend of Savitsky's buoyant lift and another's is wanted (the
+/// friction and the dynamic part do not depend on it).
+pub fn savitsky_blended(inp: &PlaningInput, buoyant: impl FnOnce(f64) -> f64) -> PlaningForces {
     use validity::*;
     let b = inp.beam;
     let speed = inp.speed.max(0.0);
@@ -289,7 +355,7 @@ pub fn savitsky_with_buoyancy(inp: &PlaningInput, buoyant_lift: Option<f64>) -> 
     let reduction = if c_l0 > 0.0 { c_lbeta / c_l0 } else { 0.0 };
     let lift_dynamic = q_b2 * c_dyn * reduction;
     let savitsky_buoyant = 0.5 * inp.rho * inp.g * b * b * b * tau11 * 0.0055 * lambda25 * reduction;
-    let lift_buoyant = buoyant_lift.unwrap_or(savitsky_buoyant);
+    let lift_buoyant = buoyant(savitsky_buoyant);
     let lift = lift_dynamic + lift_buoyant;
     // Centre of pressure: dynamic part at 0.75 λb, buoyant part at λb/3 (Savitsky 1964).
     let cp_from_step = if lift > 0.0 {
