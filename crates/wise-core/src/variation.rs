@@ -89,6 +89,19 @@ impl Variation {
             self.hydro_factor,
         ]
     }
+
+    /// From entries in the order of [`VARIATION_NAMES`] (the inverse of [`Variation::to_array`]).
+    pub fn from_array(v: [f64; VARIATION_NAMES.len()]) -> Self {
+        let [mass_factor, cg_shift_m, iyy_factor, power_factor, aero_factor, hydro_factor] = v;
+        Variation {
+            mass_factor,
+            cg_shift_m,
+            iyy_factor,
+            power_factor,
+            aero_factor,
+            hydro_factor,
+        }
+    }
 }
 
 /// `[randomize]`: the range each entry of a [`Variation`] is drawn from per episode, uniformly
@@ -176,14 +189,7 @@ impl RandomizeConfig {
                 *slot = draw_f64(d, rng);
             }
         }
-        Variation {
-            mass_factor: v[0],
-            cg_shift_m: v[1],
-            iyy_factor: v[2],
-            power_factor: v[3],
-            aero_factor: v[4],
-            hydro_factor: v[5],
-        }
+        Variation::from_array(v)
     }
 }
 
