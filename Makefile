@@ -4,7 +4,7 @@ PY     := $(VENV)/bin/python
 CARGO  ?= cargo
 TAKEOFF := target/release/examples/takeoff
 
-.PHONY: demo test venv build lint rust-test py-test study train scores clean
+.PHONY: demo test venv build lint rust-test py-test study bench train scores clean
 
 $(VENV)/.stamp: requirements-dev.txt
 	python3 -m venv $(VENV)
@@ -68,6 +68,13 @@ scores: build
 		--markdown benchmarks/multiseed_takeoff.md --json benchmarks/multiseed_takeoff.json --retrain
 	$(PY) scripts/multiseed.py --task WiSE-TakeOff-v1 --config training/configs/ppo.yml \
 		--markdown benchmarks/multiseed_takeoff_v1.md --json benchmarks/multiseed_takeoff_v1.json --retrain
+
+## bench: the README's throughput figures on the episode mix (EnvPool installed beside, for the
+## comparison), then where the thread pool starts to pay; about 10 minutes on 2 cores
+bench: build
+	$(PY) -m pip install --quiet -r requirements-bench.txt
+	$(PY) benchmarks/bench_envs.py --markdown benchmarks/envs.md --json benchmarks/envs.json
+	$(PY) benchmarks/bench_threshold.py --markdown benchmarks/threshold.md
 
 ## study: the step-size convergence study quoted in the README
 study:

@@ -1,85 +1,232 @@
-"""Env-steps per second through the Gymnasium layer, side by side in one run:
-``WiseVectorEnv`` (one call steps every craft), stable-baselines3's ``WiseVecEnv`` (the same batch,
-with SB3's per-craft infos built lazily), Gymnasium's ``SyncVectorEnv`` of ``WiseEnv`` (one Python
-call per craft), and the raw ``Simulator`` (no task: no observations, rewards or
-episode bookkeeping) on the same workload.
+"""Env-steps per second on the episode mix, side by side in one run.
 
-Workload: the take-off task from its start (static float at rest), full throttle, elevator at
-zero, 20 control steps (1 s) per timed block after a reset; medians over repeated blocks.
+The workload is what users run: each task flown by the PID baseline from reset to the end of its
+episode (the take-off: the float at rest, the hump, planing, the rotation and the climb; ground
+effect: the flight), every craft of the batch in its own episode, ended craft reset on the next
+step. The PID's actions are recorded once, closed loop, then every contender replays them from
+the same seeds, so all of them fly exactly the same episodes and only the stepping is timed:
 
-    python benchmarks/bench_envs.py [--sizes 256,1024,4096] [--repeats 5] [--markdown FILE]
+- ``WiseVectorEnv`` (one binding call per step for the whole batch), 1 and 2 threads;
+- the pure-Rust task batch on the same actions (``cargo run --release --example task_replay``,
+  no Python in the loop), 1 and 2 threads;
+- Gymnasium's ``CartPoleVectorEnv`` and EnvPool's ``CartPole-v1`` (2 threads, ``pip install
+  envpool``; left out with a note when it is not installed), at the same N;
+- one ``gym.make`` env (the wrappers included) against ``Simulator.step`` at N = 1 on the same
+  episode (the same states and commands).
+
+Every contender is run once per repeat, in turn, and the table gives medians over repeats.
+
+    python benchmarks/bench_envs.py [--num-envs 4096] [--repeats 3] [--tasks takeoff_v1,ground_effect]
+        [--markdown FILE] [--json FILE] [--binary target/release/examples/task_replay]
 """
 
 from __future__ import annotations
 
-import argparse
-import statistics
-import time
-from pathlib import Path
+import os
 
-import numpy as np
-from gymnasium.vector import SyncVectorEnv
+# The PID's matrix products must leave no BLAS thread spinning beside the timed stepping.
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-import wise_gym
-from wise_gym.envs import WiseEnv, WiseVectorEnv
-from wise_gym.sb3 import WiseVecEnv
+import argparse  # noqa: E402
+import json  # noqa: E402
+import statistics  # noqa: E402
+import subprocess  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+from pathlib import Path  # noqa: E402
 
-BLOCK_STEPS = 20
-#: The action for full throttle and a neutral elevator, by the core's inverse action mapping.
-FULL_THROTTLE = wise_gym._core.command_to_action(np.array([[1.0, 0.0]]))[0].astype(np.float32)
+import gymnasium as gym  # noqa: E402
+import numpy as np  # noqa: E402
+
+import wise_gym  # noqa: E402
+from wise_gym.controllers import make_controller  # noqa: E402
+from wise_gym.envs import TASKS, WiseVectorEnv  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+#: The registered id of each task file, for the single-env rows.
+TASK_IDS = {name: task_id for task_id, name in TASKS.items()}
+CARTPOLE_STEPS = 500
 
 
-def median_rate(n: int, reset, step, repeats: int) -> float:
-    times = []
-    for _ in range(repeats + 1):
-        reset()
+def record(task: str, n: int) -> np.ndarray:
+    """The PID's actions (T, n, 2) float32 over the task's longest episode, closed loop from
+    seeds 0 .. n - 1, ended craft reset on the next step (the env's default)."""
+    env = WiseVectorEnv(num_envs=n, task=task)
+    ctl = make_controller("pid", task, n)
+    obs, _ = env.reset(seed=0)
+    steps = env._batch.max_episode_steps
+    actions = np.empty((steps, n, 2), dtype=np.float32)
+    for k in range(steps):
+        actions[k] = ctl(obs)
+        obs, _, terminated, truncated, _ = env.step(actions[k])
+        done = terminated | truncated
+        if done.any():
+            ctl.reset(done)
+    env.close()
+    return actions
+
+
+def time_env(env: WiseVectorEnv, actions: np.ndarray) -> float:
+    """Seconds to step ``env`` through ``actions`` from the seeds of the recording."""
+    env.reset(seed=0)
+    t0 = time.perf_counter()
+    for a in actions:
+        env.step(a)
+    return time.perf_counter() - t0
+
+
+def time_rust(binary: Path, task: str, path: Path, n: int, threads: int) -> float:
+    """Seconds for the pure-Rust task batch to step through the actions in ``path``."""
+    cmd = [str(binary), "--task", task, "--num-envs", str(n), "--threads", str(threads)]
+    cmd += ["--actions", str(path), "--repeats", "1"]
+    out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
+    return float(json.loads(out)["median_s"])
+
+
+def cartpole_contenders(n: int) -> dict[str, gym.vector.VectorEnv]:
+    """Gymnasium's CartPoleVectorEnv and, when installed, EnvPool's CartPole-v1 on 2 threads."""
+    envs: dict[str, gym.vector.VectorEnv] = {
+        "Gymnasium CartPoleVectorEnv": gym.make_vec(
+            "CartPole-v1", num_envs=n, vectorization_mode="vector_entry_point"
+        )
+    }
+    try:
+        import envpool
+    except ImportError:
+        print("EnvPool is not installed (pip install envpool): its row is left out", file=sys.stderr)
+    else:
+        envs["EnvPool CartPole-v1 (2 threads)"] = envpool.make_gymnasium(
+            "CartPole-v1", num_envs=n, batch_size=n, num_threads=2
+        )
+    return envs
+
+
+def time_cartpole(env: gym.vector.VectorEnv, actions: np.ndarray) -> float:
+    env.reset(seed=0)
+    t0 = time.perf_counter()
+    for a in actions:
+        env.step(a)
+    return time.perf_counter() - t0
+
+
+def single_env_rows(task: str, repeats: int) -> tuple[float, float]:
+    """(µs per ``gym.make`` env step, µs per ``Simulator.step`` at N = 1) on one PID episode."""
+    actions = record(task, 1)[:, 0]
+    env = gym.make(TASK_IDS[task])
+    obs, _ = env.reset(seed=0)
+    start = env.unwrapped.state
+    # The recorded episode's length: replay up to its end, where a single env stops.
+    length = len(actions)
+    for k, a in enumerate(actions):
+        _, _, terminated, truncated, _ = env.step(a)
+        if terminated or truncated:
+            length = k + 1
+            break
+    actions = actions[:length]
+    commands = wise_gym._core.action_to_command(actions.astype(np.float64))
+    sim = wise_gym.Simulator(num_craft=1, num_threads=1)
+    env_times, sim_times = [], []
+    for _ in range(repeats):
+        env.reset(seed=0)
         t0 = time.perf_counter()
-        for _ in range(BLOCK_STEPS):
-            step()
-        times.append(time.perf_counter() - t0)
-    return n * BLOCK_STEPS / statistics.median(times[1:])
-
-
-def rates(n: int, repeats: int) -> tuple[float, float, float, float]:
-    """(WiseVectorEnv, SB3 WiseVecEnv, SyncVectorEnv of WiseEnv, Simulator) steps per second for N craft."""
-    actions = np.tile(FULL_THROTTLE, (n, 1))
-    vec = WiseVectorEnv(num_envs=n, task="takeoff")
-    r_vec = median_rate(n, lambda: vec.reset(seed=0), lambda: vec.step(actions), repeats)
-    sb3 = WiseVecEnv("takeoff", num_envs=n)
-    r_sb3 = median_rate(n, sb3.reset, lambda: sb3.step(actions), repeats)
-    sim = wise_gym.Simulator(num_craft=n)
-    controls = np.tile([1.0, 0.0], (n, 1))
-    r_sim = median_rate(n, lambda: sim.reset(), lambda: sim.step(controls), repeats)
-    sync = SyncVectorEnv([lambda: WiseEnv(task="takeoff") for _ in range(n)])
-    r_sync = median_rate(n, lambda: sync.reset(seed=0), lambda: sync.step(actions), max(1, repeats // 2))
-    return r_vec, r_sb3, r_sync, r_sim
+        for a in actions:
+            env.step(a)
+        env_times.append(time.perf_counter() - t0)
+        sim.reset(state=start[None, :])
+        rows = [c[None, :] for c in commands]
+        t0 = time.perf_counter()
+        for c in rows:
+            sim.step(c)
+        sim_times.append(time.perf_counter() - t0)
+    env.close()
+    return statistics.median(env_times) / length * 1e6, statistics.median(sim_times) / length * 1e6
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--sizes", default="256,1024,4096")
-    parser.add_argument("--repeats", type=int, default=5)
+    parser.add_argument("--num-envs", type=int, default=4096)
+    parser.add_argument("--repeats", type=int, default=3)
+    parser.add_argument("--tasks", default="takeoff_v1,ground_effect")
+    parser.add_argument("--binary", type=Path, default=ROOT / "target/release/examples/task_replay")
     parser.add_argument("--markdown", type=Path)
+    parser.add_argument("--json", type=Path)
     args = parser.parse_args()
+    if not args.binary.exists():
+        parser.error(f"--binary: {args.binary} not found (cargo build --release --example task_replay)")
+    n, repeats = args.num_envs, args.repeats
+    tasks = args.tasks.split(",")
+    results: dict[str, dict] = {"num_envs": n, "repeats": repeats, "tasks": {}}
+    rng = np.random.default_rng(0)
+    poles = cartpole_contenders(n)
+    pole_actions = rng.integers(0, 2, size=(CARTPOLE_STEPS, n)).astype(np.int32)
+    pole_times: dict[str, list[float]] = {k: [] for k in poles}
+    with tempfile.TemporaryDirectory() as tmp:
+        recorded = {}
+        for task in tasks:
+            recorded[task] = record(task, n)
+            recorded[task].tofile(Path(tmp) / f"{task}.f32")
+        envs = {(t, k): WiseVectorEnv(num_envs=n, task=t, num_threads=k) for t in tasks for k in (1, 2)}
+        times: dict[tuple[str, str, int], list[float]] = {}
+        for _ in range(repeats):
+            for (task, threads), env in envs.items():
+                path = Path(tmp) / f"{task}.f32"
+                times.setdefault((task, "python", threads), []).append(time_env(env, recorded[task]))
+                rust = time_rust(args.binary, task, path, n, threads)
+                times.setdefault((task, "rust", threads), []).append(rust)
+            for name, env in poles.items():
+                pole_times[name].append(time_cartpole(env, pole_actions))
+    single = {task: single_env_rows(task, repeats) for task in tasks}
+
+    def rate(task: str, side: str, threads: int) -> float:
+        return len(recorded[task]) * n / statistics.median(times[(task, side, threads)])
+
+    pole_rates = {k: CARTPOLE_STEPS * n / statistics.median(v) for k, v in pole_times.items()}
     lines = [
-        "| N | WiseVectorEnv (steps/s) | SB3 WiseVecEnv (steps/s) | SyncVectorEnv of WiseEnv (steps/s) "
-        "| raw Simulator (steps/s) | WiseVectorEnv / Simulator | SB3 / WiseVectorEnv "
-        "| WiseVectorEnv / SyncVectorEnv |",
-        "|---|---|---|---|---|---|---|---|",
+        f"Episode mix (the PID from reset to each episode's end), N = {n}, env-steps per second, "
+        f"medians of {repeats} repeats:",
+        "",
+        "| task | threads | WiseVectorEnv | pure Rust | WiseVectorEnv / Rust | 2 threads / 1 (Python) "
+        + "".join(f"| WiseVectorEnv / {k} " for k in pole_rates)
+        + "|",
+        "|---|---|---|---|---|---|" + "---|" * len(pole_rates),
     ]
-    for n in (int(s) for s in args.sizes.split(",")):
-        r_vec, r_sb3, r_sync, r_sim = rates(n, args.repeats)
-        cells = [f"{n}", f"{r_vec:,.0f}", f"{r_sb3:,.0f}", f"{r_sync:,.0f}", f"{r_sim:,.0f}"]
-        cells += [f"{r_vec / r_sim:.3f}", f"{r_sb3 / r_vec:.3f}", f"{r_vec / r_sync:.1f}"]
-        lines.append("| " + " | ".join(cells) + " |")
+    for task in tasks:
+        results["tasks"][task] = {"steps": len(recorded[task])}
+        for threads in (1, 2):
+            py, rs = rate(task, "python", threads), rate(task, "rust", threads)
+            scaling = f"{py / rate(task, 'python', 1):.2f}" if threads == 2 else ""
+            cells = [TASK_IDS[task], str(threads), f"{py:,.0f}", f"{rs:,.0f}", f"{py / rs:.3f}", scaling]
+            cells += [f"{py / r:.2f}" if threads == 2 else "" for r in pole_rates.values()]
+            lines.append("| " + " | ".join(cells) + " |")
+            results["tasks"][task][f"threads_{threads}"] = {"python": py, "rust": rs}
+    lines += ["", f"CartPole at N = {n} (random actions), env-steps per second:", ""]
+    lines += ["| env | env-steps/s |", "|---|---|"]
+    lines += [f"| {k} | {v:,.0f} |" for k, v in pole_rates.items()]
+    results["cartpole"] = pole_rates
+    lines += [
+        "",
+        "One environment (`gym.make`, its wrappers included) against `Simulator.step` at N = 1 on the "
+        "same episode, µs per step:",
+        "",
+        "| task | gym.make env step (µs) | Simulator.step, N = 1 (µs) | env / Simulator |",
+        "|---|---|---|---|",
+    ]
+    for task, (env_us, sim_us) in single.items():
+        lines.append(f"| {TASK_IDS[task]} | {env_us:.2f} | {sim_us:.2f} | {env_us / sim_us:.2f} |")
+        results["tasks"][task]["single_env_us"] = env_us
+        results["tasks"][task]["simulator_n1_us"] = sim_us
     table = "\n".join(lines)
     print(table)
     if args.markdown:
         args.markdown.write_text(table + "\n")
+    if args.json:
+        args.json.write_text(json.dumps(results, indent=2) + "\n")
     return 0
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    sys.exit(main())

@@ -1,10 +1,12 @@
 """Throughput of the batch engine through Python and in pure Rust, side by side in one run.
 
-One block = a sampled reset at the static float, then 20 control steps at full throttle
-(the water run of a take-off, the costliest regime) at the default step (dt = 0.025 s,
-2 substeps, 20 Hz control). Python timings are medians over repeated blocks; the Rust
-figures are the medians of the criterion bench `crates/wise-core/benches/batch.rs`, run by
-this script right after the Python measurements.
+One block = a sampled reset at the static float, then 20 control steps at full throttle: the
+first second from rest, displacement only, at the default step (dt = 0.025 s, 2 substeps,
+20 Hz control). This is the cheapest second of the water run, kept as a labelled reference
+row; what the tasks cost, whole episodes by the PID, is `benchmarks/bench_envs.py`. Python
+timings are medians over repeated blocks; the Rust figures are the medians of the criterion
+bench `crates/wise-core/benches/batch.rs`, run by this script right after the Python
+measurements.
 
     python benchmarks/bench_simulator.py [--sizes 1,64,1024,4096,65536] [--repeats 7]
         [--skip-rust] [--markdown FILE] [--json FILE]

@@ -1,6 +1,11 @@
-//! Pure-Rust throughput of the batch engine: one block = a sampled reset at the static
-//! float, then `BLOCK_STEPS` control steps at full throttle (the water run of a take-off,
-//! the costliest regime), default step (dt = 0.025 s, 2 substeps).
+//! Pure-Rust throughput of the batch engine, default step (dt = 0.025 s, 2 substeps).
+//!
+//! - `batch_step`: one block = a sampled reset at the static float, then `BLOCK_STEPS`
+//!   control steps at full throttle: the first second from rest, displacement only (the
+//!   cheapest second of the water run; the tasks' episode mix is in `benchmarks/bench_envs.py`);
+//! - `regime`: the same block from the states of the paper's scripted take-off at 18 s
+//!   (planing, the costliest regime) and at 30 s (flight in ground effect), commands held,
+//!   N = 4096.
 //!
 //! `cargo bench -p wise-core --bench batch` (or `python benchmarks/bench_simulator.py`,
 //! which runs it beside the Python measurements and reads its medians).
@@ -10,7 +15,8 @@ use std::sync::Arc;
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use wise_core::batch::{BatchConfig, BatchEngine};
-use wise_core::state::Controls;
+use wise_core::scenario::{run_takeoff, TakeoffSpec, DEFAULT_SUBSTEPS};
+use wise_core::state::{Controls, ELEVATOR, STATE_DIM, THROTTLE};
 use wise_core::{Craft, Environment, HydroMethod, Model};
 
 /// Control steps per measured block (1 s of simulated time at 20 Hz).
@@ -46,6 +52,42 @@ fn bench(c: &mut Criterion) {
                     || (),
                     |_| {
                         engine.reset_sampled(None).expect("reset");
+                        for _ in 0..BLOCK_STEPS {
+                            engine.step(&controls).expect("step");
+                        }
+                    },
+                    BatchSize::PerIteration,
+                )
+            });
+        }
+    }
+    group.finish();
+
+    let run = run_takeoff(&model, &TakeoffSpec::paper(DEFAULT_SUBSTEPS));
+    let mut group = c.benchmark_group("regime");
+    group.sample_size(10);
+    let n = 4096;
+    for (name, t) in [("planing", 18.0), ("flight", 30.0)] {
+        let s = run.state_at(t).expect("inside the run");
+        let flat: Vec<f64> = (0..n).flat_map(|_| s.iter().copied()).collect();
+        assert_eq!(flat.len(), n * STATE_DIM);
+        let controls = vec![Controls::new(s[THROTTLE], s[ELEVATOR]); n];
+        for threads in [1usize, 2] {
+            let mut engine = BatchEngine::new(
+                model.clone(),
+                BatchConfig {
+                    num_craft: n,
+                    num_threads: Some(threads),
+                    ..BatchConfig::default()
+                },
+            )
+            .expect("config");
+            group.throughput(Throughput::Elements((n * BLOCK_STEPS) as u64));
+            group.bench_function(BenchmarkId::new(format!("{name}/threads={threads}"), n), |b| {
+                b.iter_batched_ref(
+                    || (),
+                    |_| {
+                        engine.reset_to(&flat, None).expect("reset");
                         for _ in 0..BLOCK_STEPS {
                             engine.step(&controls).expect("step");
                         }

@@ -47,6 +47,30 @@ fn trajectories_do_not_depend_on_threads_or_batch_size() {
 }
 
 #[test]
+fn a_small_batch_on_the_pool_equals_it_on_the_calling_thread() {
+    // Below the serial threshold by default; forced onto two threads, in items of 1-2 craft.
+    for n in [2, 5, 8, 13] {
+        let mut serial = engine(n, 2, 3);
+        let mut pooled = engine(n, 2, 3);
+        pooled.set_serial_below(1);
+        assert_eq!(
+            (serial.serial_below(), pooled.serial_below()),
+            (wise_core::batch::SERIAL_BELOW, 1)
+        );
+        for e in [&mut serial, &mut pooled] {
+            e.reset_sampled(None).unwrap();
+        }
+        for k in 0..100 {
+            let c = controls(n, k);
+            serial.step(&c).unwrap();
+            pooled.step(&c).unwrap();
+        }
+        assert_eq!(serial.states(), pooled.states(), "N = {n}");
+        assert!(serial.states()[n - 1][X] > 1.0, "the craft moved");
+    }
+}
+
+#[test]
 fn each_craft_has_its_own_stream() {
     let mut a = engine(4, 1, 1);
     let mut b = engine(4, 1, 2);

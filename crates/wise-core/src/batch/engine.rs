@@ -12,11 +12,18 @@ use crate::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
 use crate::variation::{RandomizeConfig, Variation};
 use crate::weather::{air_relative_velocity, Weather, WeatherConfig};
 
-/// Below this many craft a step runs on the calling thread: the threads cost more than
-/// they give (measured in `benchmarks/`).
+/// Below this many craft a step runs on the calling thread by default: the threads cost
+/// more than they give (measured by `python benchmarks/bench_threshold.py`,
+/// `benchmarks/threshold.md`). [`BatchEngine::set_serial_below`] moves it per engine.
 pub const SERIAL_BELOW: usize = 64;
-/// Craft per parallel work item.
+/// Most craft per parallel work item (fewer in small batches, so that every thread gets
+/// some: at least about four items per thread).
 const CHUNK: usize = 32;
+
+/// The smallest work item for `n` craft on `threads` threads.
+fn min_len(n: usize, threads: usize) -> usize {
+    (n / (4 * threads.max(1))).clamp(1, CHUNK)
+}
 /// Largest batch, craft.
 pub const MAX_CRAFT: usize = 1 << 22;
 /// Largest number of physics steps per control step.
@@ -266,6 +273,8 @@ pub struct BatchEngine {
     randomize: Option<RandomizeConfig>,
     start: StartDistribution,
     pool: rayon::ThreadPool,
+    /// Batches smaller than this run on the calling thread ([`SERIAL_BELOW`] by default).
+    serial_below: usize,
 }
 
 impl std::fmt::Debug for BatchEngine {
@@ -339,6 +348,7 @@ impl BatchEngine {
             model,
             config,
             pool,
+            serial_below: SERIAL_BELOW,
         })
     }
 
@@ -365,6 +375,18 @@ impl BatchEngine {
     /// Worker threads of the engine's pool.
     pub fn num_threads(&self) -> usize {
         self.pool.current_num_threads()
+    }
+
+    /// Batches smaller than this many craft run on the calling thread, larger ones on the
+    /// pool. Default [`SERIAL_BELOW`]; a tuning knob (it changes no result, only where the
+    /// work runs), for benchmarks that measure the threshold. Values below 1 count as 1.
+    pub fn set_serial_below(&mut self, craft: usize) {
+        self.serial_below = craft.max(1);
+    }
+
+    /// See [`BatchEngine::set_serial_below`].
+    pub fn serial_below(&self) -> usize {
+        self.serial_below
     }
 
     /// Control step, s: dt × substeps.
@@ -478,14 +500,17 @@ impl BatchEngine {
     /// Draw craft `i`'s weather and variation for a new episode from its stream
     /// ([`CraftMut::new_episode`]).
     fn draw_episode(&mut self, i: usize) {
-        let model = self.model.clone();
-        self.for_range(
-            i,
-            i + 1,
-            &mut [()],
-            &[()],
-            &|mut c: CraftMut<'_>, _: &mut (), _: &()| c.new_episode(&model),
-        );
+        CraftMut {
+            index: i,
+            state: &mut self.states[i],
+            faulted: &mut self.faulted[i],
+            rng: &mut self.rngs[i],
+            weather: &mut self.weather[i],
+            weather_config: self.weather_config.as_ref(),
+            variation: &mut self.variations[i],
+            randomize: self.randomize.as_ref(),
+        }
+        .new_episode(&self.model);
     }
 
     /// Reseed every craft's stream: craft i continues on stream i of `seed`.
@@ -507,7 +532,7 @@ impl BatchEngine {
     }
 
     /// Run `work` on every craft, with its entry of `extra` and of `inputs`, in parallel
-    /// on the engine's pool (serially below [`SERIAL_BELOW`] craft).
+    /// on the engine's pool (serially below [`BatchEngine::serial_below`] craft).
     pub fn for_each_craft<T, I, F>(&mut self, extra: &mut [T], inputs: &[I], work: F)
     where
         T: Send,
@@ -593,7 +618,8 @@ impl BatchEngine {
             };
             work(craft, e, i)
         };
-        if end - start < SERIAL_BELOW {
+        let threads = self.pool.current_num_threads();
+        if end - start < self.serial_below {
             states
                 .iter_mut()
                 .zip(faulted.iter_mut())
@@ -613,7 +639,7 @@ impl BatchEngine {
                     .zip(variations.par_iter_mut())
                     .zip(extra.par_iter_mut().zip(inputs.par_iter()))
                     .enumerate()
-                    .with_min_len(CHUNK)
+                    .with_min_len(min_len(end - start, threads))
                     .for_each(one);
             });
         }
@@ -722,7 +748,7 @@ impl BatchEngine {
     pub fn forces(&self) -> Vec<ForceBreakdown> {
         let model = &self.model;
         let one = |(s, (w, v)): (&StateVector, (&Weather, &Variation))| model.forces_varied(s, &w.local(0.0), v);
-        if self.len() < SERIAL_BELOW {
+        if self.len() < self.serial_below {
             self.states
                 .iter()
                 .zip(self.weather.iter().zip(&self.variations))
@@ -733,7 +759,7 @@ impl BatchEngine {
                 self.states
                     .par_iter()
                     .zip(self.weather.par_iter().zip(self.variations.par_iter()))
-                    .with_min_len(CHUNK)
+                    .with_min_len(min_len(self.len(), self.pool.current_num_threads()))
                     .map(one)
                     .collect()
             })
@@ -775,7 +801,7 @@ impl BatchEngine {
         let rows = out
             .chunks_exact_mut(STATE_DIM)
             .zip(states.chunks_exact(STATE_DIM).zip(controls.chunks_exact(CONTROL_DIM)));
-        if m < SERIAL_BELOW {
+        if m < self.serial_below {
             rows.for_each(one);
         } else {
             let rows: Vec<_> = rows.collect();

@@ -247,6 +247,11 @@ impl TaskBatch {
         &self.engine
     }
 
+    /// Where a step runs: see [`BatchEngine::set_serial_below`] (no result changes).
+    pub fn set_serial_below(&mut self, craft: usize) {
+        self.engine.set_serial_below(craft);
+    }
+
     /// The model.
     pub fn model(&self) -> &Model {
         self.engine.model()
