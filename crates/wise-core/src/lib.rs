@@ -35,6 +35,7 @@ pub mod hydro;
 pub mod integrator;
 pub mod interp;
 pub mod linearize;
+pub mod mppi;
 pub mod propulsion;
 pub mod report;
 pub mod scenario;

@@ -5,6 +5,7 @@ mod crafts;
 mod error;
 mod facts;
 mod guard;
+mod mppi;
 mod physics;
 mod simulator;
 mod surroundings;
@@ -24,6 +25,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("OBS_CLIP", wise_core::task::observation::OBS_CLIP)?;
     m.add_class::<simulator::Simulator>()?;
     m.add_class::<task::TaskBatch>()?;
+    m.add_class::<mppi::Mppi>()?;
     facts::register(m)?;
     physics::register(m)?;
     takeoff::register(m)?;

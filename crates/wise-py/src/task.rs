@@ -88,6 +88,11 @@ fn err(e: numpy::BorrowError) -> PyErr {
 }
 
 impl TaskBatch {
+    /// The core batch, for another binding that reads it (MPPI); `ConcurrentUseError` while in use.
+    pub(crate) fn core(&self) -> PyResult<std::sync::MutexGuard<'_, CoreBatch>> {
+        lock(&self.batch, CLASS)
+    }
+
     fn publish(&self, py: Python<'_>, batch: &CoreBatch) -> PyResult<()> {
         let b = &self.buffers;
         let slice = |e: numpy::AsSliceError| argument("buffer", e.to_string());

@@ -11,6 +11,7 @@ from .._core import DEFAULTS, task_config
 from .base import Controller, actions, decode
 from .landing import LandingSequence
 from .lqr import LQRController
+from .mppi import MPPIController
 from .openloop import OpenLoopTakeoff
 from .pid import PIDController
 
@@ -19,6 +20,7 @@ __all__ = [
     "Controller",
     "LQRController",
     "LandingSequence",
+    "MPPIController",
     "OpenLoopTakeoff",
     "PIDController",
     "actions",

@@ -521,6 +521,11 @@ impl BatchEngine {
         }
     }
 
+    /// Set craft `index`'s variation (until its next episode draws one).
+    pub fn set_variation(&mut self, index: usize, v: Variation) {
+        self.variations[index] = v;
+    }
+
     /// Give craft `index` a stream of its own: stream 0 of `seed`.
     pub fn reseed_craft(&mut self, index: usize, seed: u64) {
         self.rngs[index] = craft_rng(seed, 0);

@@ -247,6 +247,11 @@ impl TaskBatch {
         &self.engine
     }
 
+    /// The engine, to change its craft in place (MPPI's copies).
+    pub(crate) fn engine_mut(&mut self) -> &mut BatchEngine {
+        &mut self.engine
+    }
+
     /// Where a step runs: see [`BatchEngine::set_serial_below`] (no result changes).
     pub fn set_serial_below(&mut self, craft: usize) {
         self.engine.set_serial_below(craft);
