@@ -13,6 +13,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+# The cluster's processes talk over the loopback interface only (read when Ray is imported, and
+# inherited by its workers and by the second driver below).
+os.environ["RAY_ENABLE_WINDOWS_OR_OSX_CLUSTER"] = "0"
 ray = pytest.importorskip("ray")
 pq = pytest.importorskip("pyarrow.parquet")
 
@@ -32,7 +35,7 @@ EPISODES = 12
 @pytest.fixture(scope="module")
 def cluster():
     """A local Ray cluster of 2 CPUs for the whole module; its address for a second driver."""
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False, _node_ip_address="127.0.0.1")
+    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
     yield ray.get_runtime_context().gcs_address
     ray.shutdown()
 

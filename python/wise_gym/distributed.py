@@ -114,8 +114,7 @@ def _connect(address: str | None, num_cpus: int | None) -> bool:
     else:
         if num_cpus is not None and (not isinstance(num_cpus, int) or num_cpus < 1):
             raise ValueError(f"num_cpus: must be a positive integer, got {num_cpus!r}")
-        # A cluster of this machine alone: its processes talk over the loopback interface.
-        ray.init(num_cpus=num_cpus, include_dashboard=False, _node_ip_address="127.0.0.1")
+        ray.init(num_cpus=num_cpus, include_dashboard=False)
     return True
 
 

@@ -1,0 +1,123 @@
+"""The RLlib throughput table and learning curve from the records of training/rllib_ppo.py --json.
+
+    python benchmarks/rllib_report.py \\
+        --throughput runs/rllib/throughput_1.json runs/rllib/throughput_2.json \\
+        --curve runs/rllib/curve.json --markdown benchmarks/rllib.md --figure docs/figures/rllib_ppo.png
+
+Throughput is the env steps sampled per second of wall time over the iterations after the first
+(which carries the actors' start), learner updates included; the timers are RLlib's own (smoothed
+over iterations), per iteration: sampling (the EnvRunners in parallel), the learner's update, and
+one ``env.step`` of a runner's whole batch.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+from typing import Any
+
+
+def _load(path: Path) -> dict[str, Any]:
+    return json.loads(path.read_text())
+
+
+def throughput_rows(records: list[dict[str, Any]]) -> list[str]:
+    """One markdown row per run: runners, craft per runner, steps/s and the timers."""
+    rows = []
+    for rec in records:
+        its = rec["iterations"]
+        first, last = its[0], its[-1]
+        rate = (last["env_steps"] - first["env_steps"]) / (last["wall_time_s"] - first["wall_time_s"])
+        step_ms = last["env_step_s"] * 1e3
+        per_craft = step_ms * 1e3 / rec["num_envs_per_env_runner"]
+        rows.append(
+            f"| {rec['env_runners']} | {rec['num_envs_per_env_runner']} | {len(its) - 1} | {rate:,.0f} | "
+            f"{last['sample_s']:.2f} | {last['learn_s']:.2f} | {step_ms:.2f} | {per_craft:.1f} |"
+        )
+    return rows
+
+
+def curve_rows(record: dict[str, Any], every: int) -> list[str]:
+    rows = []
+    its = record["iterations"]
+    for i, it in enumerate(its):
+        if i % every and i != len(its) - 1:
+            continue
+        ret, ok = it["episode_return_mean"], it["success_rate"]
+        rows.append(
+            f"| {it['iteration']} | {it['env_steps'] / 1e6:.2f} | {it['wall_time_s']:.0f} | "
+            f"{'-' if math.isnan(ret) else f'{ret:.1f}'} | {'-' if math.isnan(ok) else f'{ok:.1%}'} |"
+        )
+    return rows
+
+
+def figure(record: dict[str, Any], path: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    its = record["iterations"]
+    steps = [it["env_steps"] / 1e6 for it in its]
+    fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.4), dpi=110)
+    a.plot(steps, [it["episode_return_mean"] for it in its])
+    a.set_xlabel("env steps (millions)")
+    a.set_ylabel("mean return of the episodes ended")
+    b.plot(steps, [100 * it["success_rate"] for it in its])
+    b.set_xlabel("env steps (millions)")
+    b.set_ylabel("success (%)")
+    fig.suptitle(
+        f"RLlib PPO on {record['task']}: {record['env_runners']} EnvRunners x "
+        f"{record['num_envs_per_env_runner']} craft, seed {record['seed']}",
+        fontsize=10,
+    )
+    fig.tight_layout()
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def main(argv: list[str] | None = None) -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--throughput", type=Path, nargs="+", required=True)
+    p.add_argument("--curve", type=Path, required=True)
+    p.add_argument("--markdown", type=Path)
+    p.add_argument("--figure", type=Path)
+    p.add_argument("--every", type=int, default=10, help="curve rows: every n-th iteration")
+    args = p.parse_args(argv)
+    runs = [_load(path) for path in args.throughput]
+    curve = _load(args.curve)
+    lines = [
+        f"Throughput (`{runs[0]['command']}`, and with `--env-runners 2`; ray {runs[0]['ray']}):",
+        "",
+        "| EnvRunners | craft per runner | iterations | env steps/s | sampling (s/iteration) | "
+        "learner (s/iteration) | one env.step of the batch (ms) | per craft-step (µs) |",
+        "|---|---|---|---|---|---|---|---|",
+        *throughput_rows(runs),
+        "",
+        f"Learning curve (`{curve['command']}`):",
+        "",
+        "| iteration | env steps (M) | wall time (s) | mean return | success |",
+        "|---|---|---|---|---|",
+        *curve_rows(curve, args.every),
+    ]
+    if "evaluation" in curve:
+        ev = curve["evaluation"]
+        lines += [
+            "",
+            f"The deterministic policy in the harness ({ev['episodes']} episodes, seeds 5000+): success "
+            f"{ev['success_rate']:.1%}, crash {ev['crash_rate']:.1%}, mean return {ev['mean_return']:.1f}.",
+        ]
+    text = "\n".join(lines)
+    print(text)
+    if args.markdown:
+        args.markdown.write_text(text + "\n")
+    if args.figure:
+        figure(curve, args.figure)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
