@@ -2,7 +2,8 @@
 
     python benchmarks/rllib_report.py \\
         --throughput runs/rllib/throughput_1.json runs/rllib/throughput_2.json \\
-        --curve runs/rllib/curve.json --markdown benchmarks/rllib.md --figure docs/figures/rllib_ppo.png
+        --curve runs/rllib/curve.json --markdown benchmarks/rllib.md --figure docs/figures/rllib_ppo.png \\
+        --compare models/WiSE-GroundEffectRough-v0/training.json
 
 Throughput is the env steps sampled per second of wall time over the iterations after the first
 (which carries the actors' start), learner updates included; the timers are RLlib's own (smoothed
@@ -53,7 +54,9 @@ def curve_rows(record: dict[str, Any], every: int) -> list[str]:
     return rows
 
 
-def figure(record: dict[str, Any], path: Path) -> None:
+def figure(record: dict[str, Any], path: Path, sb3: dict[str, Any] | None = None) -> None:
+    """Return and success against env steps: RLlib's episodes ended in training (exploring), its
+    deterministic policy in the harness at the end, and SB3's harness evaluations (``sb3``)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -62,12 +65,22 @@ def figure(record: dict[str, Any], path: Path) -> None:
     its = record["iterations"]
     steps = [it["env_steps"] / 1e6 for it in its]
     fig, (a, b) = plt.subplots(1, 2, figsize=(9, 3.4), dpi=110)
-    a.plot(steps, [it["episode_return_mean"] for it in its])
+    a.plot(steps, [it["episode_return_mean"] for it in its], label="RLlib, episodes in training")
+    b.plot(steps, [100 * it["success_rate"] for it in its], label="RLlib, episodes in training")
+    if "evaluation" in record:
+        ev = record["evaluation"]
+        a.plot([steps[-1]], [ev["mean_return"]], "s", label="RLlib, harness (deterministic)")
+        b.plot([steps[-1]], [100 * ev["success_rate"]], "s", label="RLlib, harness (deterministic)")
+    if sb3 is not None:
+        x = [h["timesteps"] / 1e6 for h in sb3["history"]]
+        a.plot(x, [h["mean_return"] for h in sb3["history"]], "o--", label="SB3 train.py, harness")
+        b.plot(x, [100 * h["success_rate"] for h in sb3["history"]], "o--", label="SB3 train.py, harness")
     a.set_xlabel("env steps (millions)")
-    a.set_ylabel("mean return of the episodes ended")
-    b.plot(steps, [100 * it["success_rate"] for it in its])
+    a.set_ylabel("mean return")
     b.set_xlabel("env steps (millions)")
     b.set_ylabel("success (%)")
+    b.set_ylim(-2, 102)
+    b.legend(fontsize=7)
     fig.suptitle(
         f"RLlib PPO on {record['task']}: {record['env_runners']} EnvRunners x "
         f"{record['num_envs_per_env_runner']} craft, seed {record['seed']}",
@@ -86,6 +99,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--markdown", type=Path)
     p.add_argument("--figure", type=Path)
     p.add_argument("--every", type=int, default=10, help="curve rows: every n-th iteration")
+    p.add_argument("--compare", type=Path, help="an SB3 training.json of the same task, for its evaluations")
     args = p.parse_args(argv)
     runs = [_load(path) for path in args.throughput]
     curve = _load(args.curve)
@@ -103,6 +117,21 @@ def main(argv: list[str] | None = None) -> int:
         "|---|---|---|---|---|",
         *curve_rows(curve, args.every),
     ]
+    sb3 = _load(args.compare) if args.compare else None
+    if sb3 is not None:
+        lines += [
+            "",
+            f"SB3 on the same task (`{sb3['command']}`, {sb3['wall_time_s']:.0f} s for "
+            f"{sb3['timesteps'] / 1e6:.0f} M steps), its evaluations during training "
+            f"({sb3['history'][0]['episodes']} episodes, seeds {sb3['eval_seed']}+):",
+            "",
+            "| env steps (M) | success | mean return |",
+            "|---|---|---|",
+            *(
+                f"| {h['timesteps'] / 1e6:.2f} | {h['success_rate']:.1%} | {h['mean_return']:.1f} |"
+                for h in sb3["history"]
+            ),
+        ]
     if "evaluation" in curve:
         ev = curve["evaluation"]
         lines += [
@@ -115,7 +144,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.markdown:
         args.markdown.write_text(text + "\n")
     if args.figure:
-        figure(curve, args.figure)
+        figure(curve, args.figure, sb3)
     return 0
 
 

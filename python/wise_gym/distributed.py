@@ -101,9 +101,18 @@ def _run_chunk(
     )
 
 
+def _ray() -> Any:
+    """The ray module, or an ImportError that says how to install it."""
+    try:
+        import ray
+    except ImportError as e:
+        raise ImportError("wise_gym.distributed needs Ray: pip install 'wise-gym[ray]'") from e
+    return ray
+
+
 def _connect(address: str | None, num_cpus: int | None) -> bool:
     """Initialise Ray unless it already is; True when this call started it (and so stops it)."""
-    import ray
+    ray = _ray()
 
     if ray.is_initialized():
         return False
@@ -148,7 +157,7 @@ def sweep(
     (``.parquet`` or ``.csv``) receives one row per episode run, in grid and episode order.
     ``controllers`` are names, model paths or factories (see ``wise_gym.benchmark.grid``); a factory
     is pickled to the workers, so it must be importable there or picklable by value."""
-    import ray
+    ray = _ray()
 
     plan = grid(tasks, controllers, sea_states, crafts)
     if out is not None:

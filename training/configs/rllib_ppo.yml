@@ -21,10 +21,10 @@ WiSE-GroundEffectRough-v0:
     clip_param: 0.2
     entropy_coeff: 0.0
     vf_loss_coeff: 0.5
-    # As SB3's PPO: no KL penalty, no clipping of the value loss (returns reach tens). No gradient
-    # clipping either: RLlib clips the global norm over the policy and the value networks
-    # together, and with unnormalised returns the value loss's gradient then squashes the policy's
-    # (with grad_clip 0.5, 2 M steps left the return at -65 and no success).
+    grad_clip: 0.5
+    # As SB3's PPO: no KL penalty, no clipping of the value loss (returns reach tens). Unlike SB3's
+    # run there is no VecNormalize and the initial action std is 1 (SB3: exp(-1)); 2 M steps did
+    # not learn the task, with this gradient clip or without (benchmarks/rllib.md).
     use_kl_loss: false
     vf_clip_param: !!float 1e6
   model:
@@ -46,10 +46,10 @@ WiSE-GroundEffect-v0:
     clip_param: 0.2
     entropy_coeff: 0.0
     vf_loss_coeff: 0.5
-    # As SB3's PPO: no KL penalty, no clipping of the value loss (returns reach tens). No gradient
-    # clipping either: RLlib clips the global norm over the policy and the value networks
-    # together, and with unnormalised returns the value loss's gradient then squashes the policy's
-    # (with grad_clip 0.5, 2 M steps left the return at -65 and no success).
+    grad_clip: 0.5
+    # As SB3's PPO: no KL penalty, no clipping of the value loss (returns reach tens). Unlike SB3's
+    # run there is no VecNormalize and the initial action std is 1 (SB3: exp(-1)); 2 M steps did
+    # not learn the task, with this gradient clip or without (benchmarks/rllib.md).
     use_kl_loss: false
     vf_clip_param: !!float 1e6
   model:
