@@ -24,6 +24,7 @@ from ray import cloudpickle  # noqa: E402
 from wise_gym import distributed  # noqa: E402
 from wise_gym.benchmark import evaluate, main, sweep  # noqa: E402
 from wise_gym.controllers import make_controller  # noqa: E402
+from wise_gym.errors import InvalidArgumentError  # noqa: E402
 
 # The factories below are defined here, a module the workers cannot import: send them by value.
 cloudpickle.register_pickle_by_value(sys.modules[__name__])
@@ -193,6 +194,10 @@ def test_bad_arguments_are_named(cluster, tmp_path: Path) -> None:
             distributed.sweep([TASK], ["pid"], 4, progress=False, **kwargs)
     with pytest.raises(ValueError, match="tasks"):
         distributed.sweep(TASK, ["pid"], 4)
+    # What every chunk would refuse is refused before any task runs, naming the argument.
+    for kwargs, name in [({"seed": -1}, "seed"), ({"seed": 2**64 - 2}, "seed"), ({"sea_states": [9]}, "sea")]:
+        with pytest.raises(InvalidArgumentError, match=name):
+            distributed.sweep([TASK], ["pid"], 4, progress=False, **kwargs)
     with pytest.raises(ValueError, match="controllers"):
         distributed.sweep([TASK], {"a": "pid", "b": 3}, 4)
 

@@ -38,6 +38,7 @@ from .benchmark import (
     Score,
     SweepResult,
     _is_model_spec,
+    _task_name,
     build_controller,
     episode_rows,
     grid,
@@ -47,6 +48,8 @@ from .benchmark import (
     score,
     write_rows,
 )
+from .envs import SEED_LIMIT, WiseVectorEnv
+from .errors import InvalidArgumentError
 
 __all__ = ["benchmark", "chunks", "sweep"]
 
@@ -169,6 +172,7 @@ def sweep(
     if max_in_flight is not None and (not isinstance(max_in_flight, int) or max_in_flight < 1):
         raise ValueError(f"max_in_flight: must be a positive integer, got {max_in_flight!r}")
     chunks(episodes, 1 if chunk_size is None else chunk_size)  # checks both
+    _check(plan, int(episodes), seed, env_kwargs)
     started = _connect(address, num_cpus)
     try:
         slots = max(1, int(ray.cluster_resources().get("CPU", 1)) // cpus_per_task)
@@ -206,6 +210,20 @@ def sweep(
     if out is not None:
         write_rows(out, rows)
     return result
+
+
+def _check(plan: list[tuple[Cell, Any]], episodes: int, seed: Any, env_kwargs: dict[str, Any]) -> None:
+    """Refuse here, before any task runs, what every chunk would refuse: a seed range outside
+    [0, 2**64) (``InvalidArgumentError`` naming ``seed``) and an environment the core will not
+    build (its own error, naming the argument; one craft per distinct task, sea state and craft)."""
+    integer = isinstance(seed, (int, np.integer)) and not isinstance(seed, bool)
+    if not integer or not 0 <= seed <= SEED_LIMIT - episodes:
+        raise InvalidArgumentError(
+            f"invalid argument `seed`: {seed!r} with {episodes} episodes needs seeds in [0, 2**64)"
+        )
+    for key in dict.fromkeys((cell.task, cell.sea_state, cell.craft) for cell, _ in plan):
+        cell = Cell(key[0], "", key[1], key[2])
+        WiseVectorEnv(num_envs=1, task=_task_name(cell.task), **cell.env_kwargs(), **env_kwargs).close()
 
 
 def _gather(
