@@ -82,3 +82,14 @@ def test_a_controller_is_bound_to_its_environment():
     action = MPPIController(single, samples=8, horizon=4)(obs[None])
     assert action.shape == (1, 2) and action.dtype == np.float32
     assert np.all(np.abs(action) <= 1.0)
+
+
+def test_the_harness_flies_mppi_by_name():
+    from wise_gym.benchmark import evaluate
+
+    score = evaluate("WiSE-GroundEffect-v0", "mppi", episodes=1)
+    assert score.controller == "mppi" and score.success_rate == 1.0, score
+    with pytest.raises(ValueError, match="controller"):
+        from wise_gym.controllers import make_model_based
+
+        make_model_based("pid", WiseVectorEnv(num_envs=1, task=TASK))

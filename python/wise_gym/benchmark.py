@@ -152,18 +152,31 @@ class _SB3Policy:
 
 
 def _baselines() -> tuple[str, ...]:
-    from .controllers import BASELINES
+    from .controllers import BASELINES, MODEL_BASED
 
-    return BASELINES
+    return BASELINES + tuple(MODEL_BASED)
 
 
-def load_policy(
-    spec: str, task: str, num_envs: int, normalizer: Any = None, **env_kwargs: Any
-) -> Callable[[np.ndarray], np.ndarray]:
-    """A baseline by name (for the craft, hydro method and step in ``env_kwargs``), or an SB3 model
+class _OnEnv:
+    """A model-based baseline, built once the environment it controls exists (``episode_rows``)."""
+
+    def __init__(self, name: str) -> None:
+        self.name = name
+
+    def build(self, env: Any) -> Any:
+        from .controllers import make_model_based
+
+        return make_model_based(self.name, env)
+
+
+def load_policy(spec: str, task: str, num_envs: int, normalizer: Any = None, **env_kwargs: Any) -> Any:
+    """A baseline by name (for the craft, hydro method and step in ``env_kwargs``; a model-based one,
+    ``mppi`` or ``mppi-nominal``, is built on the environment by :func:`episode_rows`), or an SB3 model
     by path (with ``normalizer``, or the ``vecnormalize.pkl`` saved beside it)."""
-    from .controllers import BASELINES, make_controller
+    from .controllers import BASELINES, MODEL_BASED, make_controller
 
+    if spec in MODEL_BASED:
+        return _OnEnv(spec)
     if spec in BASELINES:
         kwargs = {k: env_kwargs[k] for k in ("craft", "hydro") if env_kwargs.get(k) is not None}
         if "dt" in env_kwargs or "substeps" in env_kwargs:
@@ -255,6 +268,8 @@ def episode_rows(
         **env_kwargs,
     )
     obs, reset_info = env.reset(seed=int(seed) + int(first))
+    if isinstance(policy, _OnEnv):
+        policy = policy.build(env)
     if hasattr(policy, "reset"):
         policy.reset(None)
     done = np.zeros(episodes, dtype=bool)
@@ -672,7 +687,13 @@ def main(argv: list[str] | None = None) -> int:
         help="task id (e.g. WiSE-TakeOff-v1, WiSE-GroundEffectRough-v0: wise_gym.TASKS), name or .toml path;"
         " repeat for a sweep",
     )
-    p.add_argument("--controller", required=True, action="append", help="pid, lqr, openloop or model.zip")
+    p.add_argument(
+        "--controller",
+        required=True,
+        action="append",
+        help="pid, lqr, openloop, mppi (MPPI on the true model), mppi-nominal (on the file's craft)"
+        " or model.zip",
+    )
     p.add_argument("--episodes", type=int, default=256)
     p.add_argument("--seed", type=int, default=EVALUATION_SEED)
     p.add_argument("--num-threads", type=int, default=None)

@@ -17,6 +17,7 @@ from .pid import PIDController
 
 __all__ = [
     "BASELINES",
+    "MODEL_BASED",
     "Controller",
     "LQRController",
     "LandingSequence",
@@ -26,11 +27,15 @@ __all__ = [
     "actions",
     "decode",
     "make_controller",
+    "make_model_based",
 ]
 
 
 #: The baselines by name.
 BASELINES = ("pid", "lqr", "openloop")
+#: The model-based baselines by name, built on the environment they control
+#: (:func:`make_model_based`): MPPI on the true model, and on the task file's nominal craft.
+MODEL_BASED = {"mppi": "true", "mppi-nominal": "nominal"}
 
 
 def make_controller(
@@ -61,3 +66,12 @@ def make_controller(
     if name == "openloop":
         return OpenLoopTakeoff(**kwargs)
     raise ValueError(f"controller: unknown baseline {name!r} (expected pid, lqr or openloop)")
+
+
+def make_model_based(name: str, env) -> Controller:
+    """The model-based baseline ``name`` (one of :data:`MODEL_BASED`) for the craft of ``env``
+    (a ``WiseEnv`` or ``WiseVectorEnv``), at the core's default settings."""
+    if name not in MODEL_BASED:
+        expected = ", ".join(sorted(MODEL_BASED))
+        raise ValueError(f"controller: unknown model-based baseline {name!r} (expected one of {expected})")
+    return MPPIController(env, model=MODEL_BASED[name])
