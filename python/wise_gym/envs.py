@@ -370,7 +370,8 @@ class WiseEnv(_OnTaskBatch, gym.Env):
         return self._view.renderer.render()
 
     def close(self) -> None:
-        if self._view is not None:
+        # getattr: Gymnasium's __del__ closes an env whose __init__ raised before _view was set.
+        if getattr(self, "_view", None) is not None:
             self._view.renderer.close()
         super().close()
 
@@ -631,7 +632,8 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
         return infos
 
     def close(self, **kwargs: Any) -> None:
-        if self._view is not None:
+        # getattr: Gymnasium's __del__ closes an env whose __init__ raised before _view was set.
+        if getattr(self, "_view", None) is not None:
             self._view.renderer.close()
             self._view = None
         self._batch = None  # type: ignore[assignment]
