@@ -97,13 +97,14 @@ def cartpole_contenders(n: int) -> dict[str, gym.vector.VectorEnv]:
         print("EnvPool is not installed (pip install envpool): its row is left out", file=sys.stderr)
     else:
         envs["EnvPool CartPole-v1 (2 threads)"] = envpool.make_gymnasium(
-            "CartPole-v1", num_envs=n, batch_size=n, num_threads=2
+            "CartPole-v1", num_envs=n, batch_size=n, num_threads=2, seed=0
         )
     return envs
 
 
-def time_cartpole(env: gym.vector.VectorEnv, actions: np.ndarray) -> float:
-    env.reset(seed=0)
+def time_cartpole(name: str, env: gym.vector.VectorEnv, actions: np.ndarray) -> float:
+    # EnvPool takes its seed when it is made; Gymnasium's at the reset.
+    env.reset() if name.startswith("EnvPool") else env.reset(seed=0)
     t0 = time.perf_counter()
     for a in actions:
         env.step(a)
@@ -177,7 +178,7 @@ def main() -> int:
                 rust = time_rust(args.binary, task, path, n, threads)
                 times.setdefault((task, "rust", threads), []).append(rust)
             for name, env in poles.items():
-                pole_times[name].append(time_cartpole(env, pole_actions))
+                pole_times[name].append(time_cartpole(name, env, pole_actions))
     single = {task: single_env_rows(task, repeats) for task in tasks}
 
     def rate(task: str, side: str, threads: int) -> float:
