@@ -12,10 +12,12 @@ use crate::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
 use crate::variation::{RandomizeConfig, Variation};
 use crate::weather::{air_relative_velocity, Weather, WeatherConfig};
 
-/// Below this many craft a step runs on the calling thread by default: the threads cost
-/// more than they give (measured by `python benchmarks/bench_threshold.py`,
-/// `benchmarks/threshold.md`). [`BatchEngine::set_serial_below`] moves it per engine.
-pub const SERIAL_BELOW: usize = 64;
+/// Below this many craft a step runs on the calling thread by default: the pool's fork and
+/// join cost about 10 µs a step, which two threads earn back from 16 craft in flight (1.14×)
+/// and from 4–8 on the water (1.03–1.31×); at 8 in flight they would lose (0.82×). Measured
+/// by `python benchmarks/bench_threshold.py` (`benchmarks/threshold.md`).
+/// [`BatchEngine::set_serial_below`] moves it per engine.
+pub const SERIAL_BELOW: usize = 16;
 /// Most craft per parallel work item (fewer in small batches, so that every thread gets
 /// some: at least about four items per thread).
 const CHUNK: usize = 32;
