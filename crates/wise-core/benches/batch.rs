@@ -29,6 +29,24 @@ fn sizes() -> Vec<usize> {
     }
 }
 
+/// An engine of `n` craft on `threads` threads at the default step.
+fn engine(model: &Model, n: usize, threads: usize) -> BatchEngine {
+    let config = BatchConfig {
+        num_craft: n,
+        num_threads: Some(threads),
+        ..BatchConfig::default()
+    };
+    BatchEngine::new(model.clone(), config).expect("config")
+}
+
+/// One measured block: `reset`, then `BLOCK_STEPS` control steps under `controls`.
+fn block(engine: &mut BatchEngine, reset: impl Fn(&mut BatchEngine), controls: &[Controls]) {
+    reset(engine);
+    for _ in 0..BLOCK_STEPS {
+        engine.step(controls).expect("step");
+    }
+}
+
 fn bench(c: &mut Criterion) {
     let craft = Arc::new(Craft::load("wise18").expect("preset"));
     let model = Model::new(craft, Environment::default(), HydroMethod::Planing);
@@ -36,28 +54,12 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     for n in sizes() {
         for threads in [1usize, 2] {
-            let mut engine = BatchEngine::new(
-                model.clone(),
-                BatchConfig {
-                    num_craft: n,
-                    num_threads: Some(threads),
-                    ..BatchConfig::default()
-                },
-            )
-            .expect("config");
+            let mut engine = engine(&model, n, threads);
             let controls = vec![Controls::new(1.0, 0.0); n];
+            let reset = |e: &mut BatchEngine| e.reset_sampled(None).expect("reset");
             group.throughput(Throughput::Elements((n * BLOCK_STEPS) as u64));
             group.bench_with_input(BenchmarkId::new(format!("threads={threads}"), n), &n, |b, _| {
-                b.iter_batched_ref(
-                    || (),
-                    |_| {
-                        engine.reset_sampled(None).expect("reset");
-                        for _ in 0..BLOCK_STEPS {
-                            engine.step(&controls).expect("step");
-                        }
-                    },
-                    BatchSize::PerIteration,
-                )
+                b.iter_batched_ref(|| (), |_| block(&mut engine, reset, &controls), BatchSize::PerIteration)
             });
         }
     }
@@ -73,27 +75,11 @@ fn bench(c: &mut Criterion) {
         assert_eq!(flat.len(), n * STATE_DIM);
         let controls = vec![Controls::new(s[THROTTLE], s[ELEVATOR]); n];
         for threads in [1usize, 2] {
-            let mut engine = BatchEngine::new(
-                model.clone(),
-                BatchConfig {
-                    num_craft: n,
-                    num_threads: Some(threads),
-                    ..BatchConfig::default()
-                },
-            )
-            .expect("config");
+            let mut engine = engine(&model, n, threads);
+            let reset = |e: &mut BatchEngine| e.reset_to(&flat, None).expect("reset");
             group.throughput(Throughput::Elements((n * BLOCK_STEPS) as u64));
             group.bench_function(BenchmarkId::new(format!("{name}/threads={threads}"), n), |b| {
-                b.iter_batched_ref(
-                    || (),
-                    |_| {
-                        engine.reset_to(&flat, None).expect("reset");
-                        for _ in 0..BLOCK_STEPS {
-                            engine.step(&controls).expect("step");
-                        }
-                    },
-                    BatchSize::PerIteration,
-                )
+                b.iter_batched_ref(|| (), |_| block(&mut engine, reset, &controls), BatchSize::PerIteration)
             });
         }
     }

@@ -42,6 +42,16 @@ pub enum MppiModel {
     Nominal,
 }
 
+impl MppiModel {
+    /// The name [`MppiModel`]'s `from_str` reads: `"true"` or `"nominal"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            MppiModel::True => "true",
+            MppiModel::Nominal => "nominal",
+        }
+    }
+}
+
 impl std::str::FromStr for MppiModel {
     type Err = WiseError;
     fn from_str(s: &str) -> Result<Self> {

@@ -96,7 +96,7 @@ impl Mppi {
         out.set_item("horizon", d.horizon)?;
         out.set_item("temperature", d.temperature)?;
         out.set_item("noise", (d.noise[0], d.noise[1]))?;
-        out.set_item("model", model_name(d.model))?;
+        out.set_item("model", d.model.name())?;
         out.set_item("seed", d.seed)?;
         Ok(out)
     }
@@ -134,19 +134,12 @@ impl Mppi {
     /// "true" or "nominal".
     #[getter]
     fn model(&self) -> &'static str {
-        model_name(self.cfg.model)
+        self.cfg.model.name()
     }
 
     /// Seed of the perturbations.
     #[getter]
     fn seed(&self) -> u64 {
         self.cfg.seed
-    }
-}
-
-fn model_name(m: MppiModel) -> &'static str {
-    match m {
-        MppiModel::True => "true",
-        MppiModel::Nominal => "nominal",
     }
 }
