@@ -4,7 +4,7 @@ PY     := $(VENV)/bin/python
 CARGO  ?= cargo
 TAKEOFF := target/release/examples/takeoff
 
-.PHONY: demo test venv build lint rust-test py-test study bench train scores clean
+.PHONY: demo test venv build lint rust-test py-test study bench suite train scores clean
 
 $(VENV)/.stamp: requirements-dev.txt
 	python3 -m venv $(VENV)
@@ -75,6 +75,11 @@ bench: build
 	$(PY) -m pip install --quiet -r requirements-bench.txt
 	$(PY) benchmarks/bench_envs.py --markdown benchmarks/envs.md --json benchmarks/envs.json
 	$(PY) benchmarks/bench_threshold.py --markdown benchmarks/threshold.md
+
+## suite: the standard benchmark suite, the README's leaderboard (benchmarks/suite/standard-v1; about
+## 1.5 hours on 2 cores, most of it MPPI)
+suite: build
+	$(PY) -m wise_gym.benchmark --suite standard-v1 --no-progress --out benchmarks/suite/standard-v1
 
 ## study: the step-size convergence study quoted in the README
 study:

@@ -5,13 +5,16 @@
         [--craft CRAFT ...] [--sea-state K ...] [--normalizer vecnormalize.pkl]
         [--ray [ADDRESS] [--chunk-size N] [--ray-cpus N] [--max-retries N]]
 
-``--controller`` is a baseline (``pid``, ``lqr``, ``openloop``) or a stable-baselines3 model
-(``path/to/model.zip``; ``--normalizer``, else a ``vecnormalize.pkl`` beside it, normalises the
-observations). From Python, ``evaluate(task, controller, episodes, seed, normalizer=..., craft=...,
-...)`` takes any callable mapping observations (N, 14) to actions (N, 2), or an SB3 model (with its
-VecNormalize, or the one its env carries); environment arguments pass through to the environment
-and to the baselines. Episode i runs with seed ``seed + i`` on craft i of one vector env,
-so the numbers are the same on every run and machine.
+``--controller`` is a baseline (``pid``, ``lqr``, ``openloop``, ``mppi``, ``mppi-nominal``), a
+stable-baselines3 model (``path/to/model.zip``; ``--normalizer``, else a ``vecnormalize.pkl`` beside
+it, normalises the observations), or a user's controller by dotted path (``package.module:Class``)
+or entry point (the protocol: ``wise_gym.controllers.plugin``). ``--suite standard-v1`` runs a
+versioned suite (``wise_gym.suite``) and writes its leaderboard, CSVs and plots. From Python,
+``evaluate(task, controller, episodes, seed, normalizer=..., craft=..., ...)`` takes any callable
+mapping observations (N, 14) to actions (N, 2), or an SB3 model (with its VecNormalize, or the one
+its env carries); environment arguments pass through to the environment and to the baselines.
+Episode i runs with seed ``seed + i`` on craft i of one vector env, so the numbers are the same on
+every run and machine.
 
 Repeating ``--task``, ``--controller``, ``--craft`` or ``--sea-state`` sweeps the grid of them
 (:func:`sweep`), one table row per cell; ``--rows`` writes one line per episode. ``--ray`` runs the
@@ -157,26 +160,47 @@ def _baselines() -> tuple[str, ...]:
     return BASELINES + tuple(MODEL_BASED)
 
 
-class _OnEnv:
-    """A model-based baseline, built once the environment it controls exists (``episode_rows``)."""
+def _is_named(spec: Any) -> bool:
+    """Whether ``spec`` names a controller that is not a model file: a baseline or a user's
+    controller (``wise_gym.controllers.plugin``)."""
+    from .controllers.plugin import is_plugin_spec
 
-    def __init__(self, name: str) -> None:
+    return isinstance(spec, (str, Path)) and (str(spec) in _baselines() or is_plugin_spec(str(spec)))
+
+
+class _OnEnv:
+    """A controller built once the environment it controls exists (``episode_rows``): a model-based
+    baseline by name, or a user's controller (built on the environment whether or not it uses it)."""
+
+    def __init__(self, name: str, task: str = "", num_envs: int = 0, **env_kwargs: Any) -> None:
+        from .controllers import MODEL_BASED
+        from .controllers.plugin import Plugin
+
         self.name = name
+        self.plugin = None if name in MODEL_BASED else Plugin(name)
+        self.task, self.num_envs, self.env_kwargs = task, num_envs, env_kwargs
 
     def build(self, env: Any) -> Any:
         from .controllers import make_model_based
 
-        return make_model_based(self.name, env)
+        if self.plugin is None:
+            return make_model_based(self.name, env)
+        env_for = env if self.plugin.needs_env else None
+        return self.plugin.build(self.num_envs, self.task, env.control_dt, env_for, **self.env_kwargs)
 
 
 def load_policy(spec: str, task: str, num_envs: int, normalizer: Any = None, **env_kwargs: Any) -> Any:
     """A baseline by name (for the craft, hydro method and step in ``env_kwargs``; a model-based one,
-    ``mppi`` or ``mppi-nominal``, is built on the environment by :func:`episode_rows`), or an SB3 model
-    by path (with ``normalizer``, or the ``vecnormalize.pkl`` saved beside it)."""
+    ``mppi`` or ``mppi-nominal``, is built on the environment by :func:`episode_rows`), a user's
+    controller by dotted path or entry point (``wise_gym.controllers.plugin``, also built there), or
+    an SB3 model by path (with ``normalizer``, or the ``vecnormalize.pkl`` saved beside it)."""
     from .controllers import BASELINES, MODEL_BASED, make_controller
+    from .controllers.plugin import is_plugin_spec
 
     if spec in MODEL_BASED:
         return _OnEnv(spec)
+    if spec not in BASELINES and is_plugin_spec(spec):
+        return _OnEnv(spec, _task_name(task), num_envs, **env_kwargs)
     if spec in BASELINES:
         kwargs = {k: env_kwargs[k] for k in ("craft", "hydro") if env_kwargs.get(k) is not None}
         if "dt" in env_kwargs or "substeps" in env_kwargs:
@@ -220,7 +244,7 @@ def _policy(
     """The callable that flies ``episodes`` craft: a baseline or model by name, an SB3 model with its
     normaliser, or the callable itself."""
     is_model = hasattr(controller, "predict") or (
-        isinstance(controller, (str, Path)) and str(controller) not in _baselines()
+        isinstance(controller, (str, Path)) and not _is_named(controller)
     )
     if normalizer is not None and not is_model:
         raise ValueError(f"normalizer: {label} is not a stable-baselines3 model; it takes raw observations")
@@ -470,7 +494,7 @@ def grid(
         named = [(_spec_label(c), c) for c in controllers]
     specs = []
     for label, spec in named:
-        if isinstance(spec, (str, Path)) and str(spec) not in _baselines():
+        if isinstance(spec, (str, Path)) and not _is_named(spec):
             spec = str(Path(spec).resolve())
         elif not isinstance(spec, (str, Path)) and not callable(spec):
             raise ValueError(f"controllers: {label} is neither a name, a model path nor a factory")
@@ -569,7 +593,7 @@ def sweep(
 
 
 def _is_model_spec(spec: Any) -> bool:
-    return isinstance(spec, (str, Path)) and str(spec) not in _baselines()
+    return isinstance(spec, (str, Path)) and not _is_named(spec)
 
 
 def rows_path(path: str | Path) -> Path:
@@ -682,20 +706,30 @@ def main(argv: list[str] | None = None) -> int:
     p = argparse.ArgumentParser(prog="python -m wise_gym.benchmark", description=__doc__.split("\n\n")[0])
     p.add_argument(
         "--task",
-        required=True,
         action="append",
         help="task id (e.g. WiSE-TakeOff-v1, WiSE-GroundEffectRough-v0: wise_gym.TASKS), name or .toml path;"
-        " repeat for a sweep",
+        " repeat for a sweep (with --suite: keep only these of the suite's tasks)",
     )
     p.add_argument(
         "--controller",
-        required=True,
         action="append",
-        help="pid, lqr, openloop, mppi (MPPI on the true model), mppi-nominal (on the file's craft)"
-        " or model.zip",
+        help="pid, lqr, openloop, mppi (MPPI on the true model), mppi-nominal (on the file's craft),"
+        " model.zip, or your own: package.module:Class or an entry point of wise_gym.controllers"
+        " (with --suite: fly these on every task of the suite instead of its own)",
     )
-    p.add_argument("--episodes", type=int, default=256)
-    p.add_argument("--seed", type=int, default=EVALUATION_SEED)
+    p.add_argument(
+        "--suite",
+        help="run a versioned suite (standard-v1, or a suite .toml): its tasks, sea states, controllers"
+        " and seeds; writes the leaderboard, CSVs and plots to --out",
+    )
+    p.add_argument(
+        "--out", type=Path, help="--suite: the folder for its results (default: benchmarks/suite/NAME)"
+    )
+    p.add_argument("--root", type=Path, default=Path("."), help="--suite: where its model paths start")
+    p.add_argument(
+        "--episodes", type=int, default=None, help="episodes per cell (default 256; --suite: its own)"
+    )
+    p.add_argument("--seed", type=int, default=None, help=f"first seed (default {EVALUATION_SEED})")
     p.add_argument("--num-threads", type=int, default=None)
     p.add_argument("--csv", type=Path, help="the table (one line per controller and cell) as CSV")
     p.add_argument("--markdown", type=Path)
@@ -726,6 +760,26 @@ def main(argv: list[str] | None = None) -> int:
     ray.add_argument("--ray-cpus", type=int, help="CPUs of the local cluster (default: all)")
     ray.add_argument("--max-retries", type=int, default=3, help="retries of a task whose worker died")
     args = p.parse_args(argv)
+    if args.suite is not None:
+        fixed = (
+            ("--sea-state", args.sea_state),
+            ("--craft", args.craft),
+            ("--seed", args.seed),
+            ("--hydro", args.hydro),
+        )
+        for flag, value in fixed:
+            if value is not None:
+                p.error(f"{flag}: a suite fixes it (make a new suite file to change it)")
+        for flag, value in (("--csv", args.csv), ("--markdown", args.markdown), ("--rows", args.rows)):
+            if value is not None:
+                p.error(f"{flag}: a suite writes its tables to --out")
+        if args.normalizer is not None:
+            p.error("--normalizer: a suite's models take the vecnormalize.pkl beside them")
+        return _run_suite(args)
+    if not args.task or not args.controller:
+        p.error("--task and --controller are required (or --suite)")
+    if args.episodes is None:
+        args.episodes = 256
     if args.ray is None:
         for flag, value in (("--chunk-size", args.chunk_size), ("--ray-cpus", args.ray_cpus)):
             if value is not None:
@@ -740,6 +794,8 @@ def main(argv: list[str] | None = None) -> int:
         normalizer=args.normalizer,
         **env_kwargs,
     )
+    if args.seed is None:
+        args.seed = EVALUATION_SEED
     if args.ray is None:
         result = sweep(args.task, args.controller, args.episodes, args.seed, **common)
     else:
@@ -778,6 +834,38 @@ def main(argv: list[str] | None = None) -> int:
             f"{failure['first'] + failure['episodes'] - 1}): {failure['error']}",
             file=sys.stderr,
         )
+    return 1 if result.failures else 0
+
+
+def _run_suite(args: argparse.Namespace) -> int:
+    """``--suite``: run it, print its leaderboard, write its results (``SuiteResult.write``)."""
+    from .suite import load_suite, run_suite
+
+    suite = load_suite(args.suite)
+    ray_kwargs: dict[str, Any] = {}
+    if args.ray is not None:
+        ray_kwargs = {
+            "chunk_size": args.chunk_size,
+            "num_cpus": args.ray_cpus,
+            "max_retries": args.max_retries,
+        }
+    result = run_suite(
+        suite,
+        controllers=args.controller,
+        tasks=args.task,
+        episodes=args.episodes,
+        root=args.root,
+        num_threads=args.num_threads,
+        progress=not args.no_progress,
+        ray=args.ray,
+        **ray_kwargs,
+    )
+    print(result.leaderboard())
+    out = args.out if args.out is not None else Path("benchmarks") / "suite" / suite.name
+    for path in result.write(out):
+        print(f"wrote {path}", file=sys.stderr)
+    for failure in result.failures:
+        print(f"failed: {failure['cell']} chunk {failure['chunk']}: {failure['error']}", file=sys.stderr)
     return 1 if result.failures else 0
 
 

@@ -70,8 +70,10 @@ def make_controller(
 
 def make_model_based(name: str, env) -> Controller:
     """The model-based baseline ``name`` (one of :data:`MODEL_BASED`) for the craft of ``env``
-    (a ``WiseEnv`` or ``WiseVectorEnv``), at the core's default settings."""
+    (a ``WiseEnv`` or ``WiseVectorEnv``), at the core's default settings, its rollouts on as many
+    threads as the environment steps on."""
     if name not in MODEL_BASED:
         expected = ", ".join(sorted(MODEL_BASED))
         raise ValueError(f"controller: unknown model-based baseline {name!r} (expected one of {expected})")
-    return MPPIController(env, model=MODEL_BASED[name])
+    threads = getattr(getattr(env, "unwrapped", env), "num_threads", None)
+    return MPPIController(env, model=MODEL_BASED[name], num_threads=threads)

@@ -12,6 +12,9 @@ from .._core import DEFAULTS, Simulator
 from .base import OBS_INDEX, OBS_SCALES, Controller, actions, decode
 from .pid import TRIM_HEIGHT
 
+#: The speed of the level trim the run-out's elevator acts about, m/s.
+LEVEL_TRIM_SPEED = 38.0
+
 
 class LandingSequence(Controller):
     """Batched landing sequence around ``inner``, a ground-effect controller.
@@ -28,7 +31,7 @@ class LandingSequence(Controller):
             landings bounce).
         pitch_p, pitch_d: the elevator's PD gains about ``elevator_trim`` (rad per rad, rad per rad/s).
         elevator_trim: elevator about which the PD acts, rad (default: the core's level trim at
-            38 m/s and the PID's trim height).
+            38 m/s and the PID's trim height; the inner PID's own when it trims there).
         craft, control_dt: as for every controller; hydro: the model the trim comes from.
     """
 
@@ -46,9 +49,11 @@ class LandingSequence(Controller):
         **kwargs,
     ) -> None:
         super().__init__(num_envs, **kwargs)
+        if elevator_trim is None and getattr(inner, "target_speed", None) == LEVEL_TRIM_SPEED:
+            elevator_trim = getattr(inner, "trim_elevator", None)  # the PID's: the same trim
         if elevator_trim is None:
             elevator_trim = float(
-                Simulator(craft=self.craft, hydro=hydro).trim(38.0, TRIM_HEIGHT)["controls"][1]
+                Simulator(craft=self.craft, hydro=hydro).trim(LEVEL_TRIM_SPEED, TRIM_HEIGHT)["controls"][1]
             )
         self.inner = inner
         self.sink_rate = sink_rate
