@@ -46,10 +46,14 @@ from typing import Any
 
 import numpy as np
 import yaml
-from ray.rllib.algorithms.ppo.torch.default_ppo_torch_rl_module import DefaultPPOTorchRLModule
-from ray.rllib.connectors.connector_v2 import ConnectorV2
-from ray.rllib.connectors.env_to_module.mean_std_filter import MeanStdFilter
-from ray.rllib.core.columns import Columns
+
+try:  # the module and the connector pieces below are RLlib subclasses
+    from ray.rllib.algorithms.ppo.torch.default_ppo_torch_rl_module import DefaultPPOTorchRLModule
+    from ray.rllib.connectors.connector_v2 import ConnectorV2
+    from ray.rllib.connectors.env_to_module.mean_std_filter import MeanStdFilter
+    from ray.rllib.core.columns import Columns
+except ImportError as e:
+    raise ImportError("training/rllib_ppo.py needs RLlib and torch: pip install 'wise-gym[rllib]'") from e
 
 #: Seeds of the harness evaluation at the end (training/train.py's: apart from the README's 10 000+).
 EVAL_SEED = 5_000
