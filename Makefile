@@ -77,7 +77,7 @@ bench: build
 	$(PY) benchmarks/bench_threshold.py --markdown benchmarks/threshold.md
 
 ## suite: the standard benchmark suite, the README's leaderboard (benchmarks/suite/standard-v1; about
-## 1.5 hours on 2 cores, most of it MPPI)
+## 70 minutes on 2 cores, most of it MPPI)
 suite: build
 	$(PY) -m wise_gym.benchmark --suite standard-v1 --no-progress --out benchmarks/suite/standard-v1
 

@@ -22,6 +22,9 @@ def sea_state_figure(rows: list[SeaStateScore]) -> Figure:
     """One column per task: success rate (top) and the task's main error (bottom) against the
     WMO sea state, a line per controller."""
     tasks = list(dict.fromkeys(r.score.task for r in rows))
+    # One colour per controller across every panel.
+    cycle = [f"C{i}" for i in range(10)]
+    colour = {c: cycle[i % 10] for i, c in enumerate(dict.fromkeys(r.score.controller for r in rows))}
     fig = _figure(figsize=(4.2 * len(tasks), 6.0), layout="constrained")
     axes = fig.subplots(2, len(tasks), squeeze=False)
     for j, task in enumerate(tasks):
@@ -30,11 +33,10 @@ def sea_state_figure(rows: list[SeaStateScore]) -> Figure:
         for controller in dict.fromkeys(r.score.controller for r in mine):
             line = sorted((r.sea_state, r.score) for r in mine if r.score.controller == controller)
             codes = [k for k, _ in line]
-            axes[0, j].plot(codes, [100 * s.success_rate for _, s in line], marker="o", label=controller)
+            style = {"marker": "o", "label": controller, "color": colour[controller]}
+            axes[0, j].plot(codes, [100 * s.success_rate for _, s in line], **style)
             errors = [getattr(s, key) for _, s in line]
-            axes[1, j].plot(
-                codes, [math.nan if e is None else e for e in errors], marker="o", label=controller
-            )
+            axes[1, j].plot(codes, [math.nan if e is None else e for e in errors], **style)
         axes[0, j].set(title=task, ylabel="success (%)", ylim=(-5, 105))
         axes[1, j].set(xlabel="WMO sea state", ylabel=label)
         for ax in axes[:, j]:
