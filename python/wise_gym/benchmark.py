@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import math
 import sys
 from collections.abc import Callable
@@ -169,24 +170,11 @@ def _is_named(spec: Any) -> bool:
 
 
 class _OnEnv:
-    """A controller built once the environment it controls exists (``episode_rows``): a model-based
-    baseline by name, or a user's controller (built on the environment whether or not it uses it)."""
+    """A controller built once the environment it controls exists (``episode_rows``): ``build``
+    takes that environment and returns the controller."""
 
-    def __init__(self, name: str, task: str = "", num_envs: int = 0, **env_kwargs: Any) -> None:
-        from .controllers import MODEL_BASED
-        from .controllers.plugin import Plugin
-
-        self.name = name
-        self.plugin = None if name in MODEL_BASED else Plugin(name)
-        self.task, self.num_envs, self.env_kwargs = task, num_envs, env_kwargs
-
-    def build(self, env: Any) -> Any:
-        from .controllers import make_model_based
-
-        if self.plugin is None:
-            return make_model_based(self.name, env)
-        env_for = env if self.plugin.needs_env else None
-        return self.plugin.build(self.num_envs, self.task, env.control_dt, env_for, **self.env_kwargs)
+    def __init__(self, build: Callable[[Any], Any]) -> None:
+        self.build = build
 
 
 def load_policy(spec: str, task: str, num_envs: int, normalizer: Any = None, **env_kwargs: Any) -> Any:
@@ -194,19 +182,20 @@ def load_policy(spec: str, task: str, num_envs: int, normalizer: Any = None, **e
     ``mppi`` or ``mppi-nominal``, is built on the environment by :func:`episode_rows`), a user's
     controller by dotted path or entry point (``wise_gym.controllers.plugin``, also built there), or
     an SB3 model by path (with ``normalizer``, or the ``vecnormalize.pkl`` saved beside it)."""
-    from .controllers import BASELINES, MODEL_BASED, make_controller
-    from .controllers.plugin import is_plugin_spec
+    from .controllers import BASELINES, MODEL_BASED, make_controller, make_model_based
+    from .controllers.plugin import Plugin, is_plugin_spec
 
     if spec in MODEL_BASED:
-        return _OnEnv(spec)
-    if spec not in BASELINES and is_plugin_spec(spec):
-        return _OnEnv(spec, _task_name(task), num_envs, **env_kwargs)
+        return _OnEnv(functools.partial(make_model_based, spec))
     if spec in BASELINES:
         kwargs = {k: env_kwargs[k] for k in ("craft", "hydro") if env_kwargs.get(k) is not None}
         if "dt" in env_kwargs or "substeps" in env_kwargs:
             dt = env_kwargs.get("dt", DEFAULTS["dt"])
             kwargs["control_dt"] = dt * env_kwargs.get("substeps", DEFAULTS["substeps"])
         return make_controller(spec, _task_name(task), num_envs, **kwargs)
+    if is_plugin_spec(spec):
+        plugin = Plugin(spec)  # resolved now: a bad name fails before any episode runs
+        return _OnEnv(lambda env: plugin.build(num_envs, _task_name(task), env.control_dt, env, **env_kwargs))
     return _SB3Policy(spec, normalizer)
 
 

@@ -26,6 +26,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
@@ -51,7 +52,7 @@ from .benchmark import (
 from .envs import SEED_LIMIT, WiseVectorEnv
 from .errors import InvalidArgumentError
 
-__all__ = ["benchmark", "chunks", "sweep"]
+__all__ = ["benchmark", "chunks", "cluster", "sweep"]
 
 #: Most episodes in one task when the chunk size is not given (a batch of 4096 ground-effect
 #: episodes is about 10 s of one core).
@@ -113,21 +114,29 @@ def _ray() -> Any:
     return ray
 
 
-def _connect(address: str | None, num_cpus: int | None) -> bool:
-    """Initialise Ray unless it already is; True when this call started it (and so stops it)."""
+@contextmanager
+def cluster(address: str | None = None, num_cpus: int | None = None) -> Iterator[None]:
+    """Ray for the block: the cluster at ``address``, else a local one of ``num_cpus`` CPUs (default
+    all), unless Ray is already initialised (then that cluster, kept); a cluster started here is
+    stopped when the block ends."""
     ray = _ray()
 
-    if ray.is_initialized():
-        return False
-    if address:
-        if num_cpus is not None:
-            raise ValueError("num_cpus: only for a local cluster, not with an address")
-        ray.init(address=address)
-    else:
-        if num_cpus is not None and (not isinstance(num_cpus, int) or num_cpus < 1):
-            raise ValueError(f"num_cpus: must be a positive integer, got {num_cpus!r}")
-        ray.init(num_cpus=num_cpus, include_dashboard=False)
-    return True
+    started = False
+    if not ray.is_initialized():
+        if address:
+            if num_cpus is not None:
+                raise ValueError("num_cpus: only for a local cluster, not with an address")
+            ray.init(address=address)
+        else:
+            if num_cpus is not None and (not isinstance(num_cpus, int) or num_cpus < 1):
+                raise ValueError(f"num_cpus: must be a positive integer, got {num_cpus!r}")
+            ray.init(num_cpus=num_cpus, include_dashboard=False)
+        started = True
+    try:
+        yield
+    finally:
+        if started:
+            ray.shutdown()
 
 
 def sweep(
@@ -173,8 +182,7 @@ def sweep(
         raise ValueError(f"max_in_flight: must be a positive integer, got {max_in_flight!r}")
     chunks(episodes, 1 if chunk_size is None else chunk_size)  # checks both
     _check(plan, int(episodes), seed, env_kwargs)
-    started = _connect(address, num_cpus)
-    try:
+    with cluster(address, num_cpus):
         slots = max(1, int(ray.cluster_resources().get("CPU", 1)) // cpus_per_task)
         size = int(chunk_size) if chunk_size else min(MAX_CHUNK, math.ceil(episodes / slots))
         parts = chunks(episodes, size)
@@ -193,9 +201,6 @@ def sweep(
             max_in_flight or 4 * slots,
             progress,
         )
-    finally:
-        if started:
-            ray.shutdown()
     scores, rows = [], {}
     for c, (cell, _) in enumerate(plan):
         done = [results[(c, k)] for k in range(len(parts)) if (c, k) in results]

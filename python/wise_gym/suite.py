@@ -18,6 +18,7 @@ which is then flown on every task and sea state of the suite. ``--task`` keeps s
 
 from __future__ import annotations
 
+import contextlib
 import csv
 import hashlib
 import json
@@ -314,7 +315,7 @@ def returns_figure(result: SuiteResult) -> Any:
 
 
 def _short(label: str) -> str:
-    """A model path's label on a plot: its folder (``models/<task>/model.zip`` -> ``policy``)."""
+    """A label on a plot: a model path's (``models/<task>/model.zip``) is ``policy``."""
     return "policy" if label.endswith(".zip") else label
 
 
@@ -360,13 +361,12 @@ def run_suite(
                     raise FileNotFoundError(f"controller: no model {spec} (root: {Path(root).resolve()})")
             n = suite.episodes_for(label) if episodes is None else min(episodes, suite.episodes_for(label))
             plan.append((t, label, spec, n))
-    started = False
-    if ray is not None:
-        from . import distributed
-
-        started = distributed._connect(ray or None, ray_kwargs.pop("num_cpus", None))
     scores, rows, failures = [], {}, []
-    try:
+    with contextlib.ExitStack() as stack:
+        if ray is not None:
+            from . import distributed
+
+            stack.enter_context(distributed.cluster(ray or None, ray_kwargs.pop("num_cpus", None)))
         for t, label, spec, n in plan:
             common = dict(sea_states=list(t.sea_states), num_threads=num_threads, progress=progress)
             if ray is None:
@@ -376,9 +376,4 @@ def run_suite(
             scores += r.scores
             rows.update(r.rows)
             failures += r.failures
-    finally:
-        if started:
-            import ray as ray_module
-
-            ray_module.shutdown()
     return SuiteResult(suite, scores, rows, failures, reduced)

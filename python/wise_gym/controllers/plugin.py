@@ -63,11 +63,6 @@ class Plugin:
         self.spec = spec
         self.target = find_plugin(spec)
 
-    @property
-    def needs_env(self) -> bool:
-        """Whether the controller takes the environment it controls (model-based)."""
-        return _wants_env(self.target)
-
     def build(self, num_envs: int, task: str, control_dt: float, env: Any = None, **env_kwargs: Any) -> Any:
         return build_plugin(self.target, self.spec, num_envs, task, control_dt, env, **env_kwargs)
 
