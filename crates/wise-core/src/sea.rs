@@ -50,6 +50,7 @@
 //! their sines and cosines from [`sin_cos`], which gives the same bits on every platform.
 
 use std::f64::consts::TAU;
+use std::sync::Arc;
 
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -324,7 +325,8 @@ pub struct Sea {
     config: Option<SeaConfig>,
     /// Sign of the phase speed along +x (see [`Heading::sign`]).
     direction: f64,
-    components: Vec<Component>,
+    /// Fixed once drawn, and shared: a copy of the sea copies no table.
+    components: Arc<[Component]>,
 }
 
 /// A sea's configuration in a snapshot. Snapshots are postcard, which cannot read the
@@ -536,7 +538,7 @@ impl Sea {
         Sea {
             config,
             direction,
-            components,
+            components: components.into(),
         }
     }
 
@@ -596,7 +598,7 @@ impl Sea {
     /// Visit every component with (sin θ, cos θ) at (x, t).
     #[inline(always)]
     fn each(&self, x: f64, t: f64, mut f: impl FnMut(&Component, f64, f64)) {
-        for c in &self.components {
+        for c in self.components.iter() {
             let (s, co) = sin_cos(self.theta(c, x, t));
             f(c, s, co);
         }

@@ -39,6 +39,8 @@
 //! step's integration, three normals advance the turbulence. A calm craft draws nothing, so
 //! tasks without weather keep their streams (and their episodes) unchanged.
 
+use std::sync::Arc;
+
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 
@@ -427,10 +429,11 @@ impl Air {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
 pub struct Weather {
     sea: Option<Sea>,
-    /// The chord-average factors of the sea's components for this craft's wing.
-    chord_factors: Vec<f64>,
+    /// The chord-average factors of the sea's components for this craft's wing (shared, fixed
+    /// for the episode: a copy of the weather, as a step's backup takes, copies no table).
+    chord_factors: Arc<[f64]>,
     /// Its keel-length factors for the hull's water plane.
-    hull_factors: Vec<f64>,
+    hull_factors: Arc<[f64]>,
     air: Option<Air>,
     /// Time since the reset, s.
     time: f64,
@@ -527,11 +530,11 @@ impl Weather {
         };
         let chord_factors = sea
             .as_ref()
-            .map(|s| s.segment_factors(craft.chord()))
+            .map(|s| s.segment_factors(craft.chord()).into())
             .unwrap_or_default();
         let hull_factors = sea
             .as_ref()
-            .map(|s| s.segment_factors(keel_length(craft)))
+            .map(|s| s.segment_factors(keel_length(craft)).into())
             .unwrap_or_default();
         let air = match &config.wind {
             None => None,
