@@ -57,6 +57,31 @@ def test_ground_effect_start_ranges_are_honoured() -> None:
     assert np.all(np.abs(s[:, 1] - 2.05) < 0.05 + env.start["height_perturbation_m"] + 1e-9)
 
 
+AIRBORNE = {"fraction": 0.5, "speed_range_ms": [38.0, 40.0], "height_offset_m": 0.1}
+
+
+def test_a_take_off_may_start_airborne_near_its_target_a_reverse_curriculum() -> None:
+    """``start.airborne``: a share of the episodes starts trimmed in flight near the drawn target
+    (the rest on the water), drawn by the core from each craft's stream."""
+    n = 64
+    env = WiseVectorEnv(num_envs=n, task="takeoff_v1", num_threads=1)
+    obs, _ = env.reset(seed=2, options={"start": {"airborne": AIRBORNE}})
+    assert env.start["airborne"] == AIRBORNE
+    s = env._batch.state
+    airborne = s[:, 1] > 1.0  # CG heights: a float at rest is well under 1 m
+    # Binomial(64, 0.5): 4 standard deviations is 16 craft either way.
+    assert abs(airborne.sum() - n / 2) <= 16, airborne.sum()
+    k = env._batch.obs_names.index("target_height")
+    target = obs[:, k] * env._batch.obs_scales[k]
+    near = np.abs(s[airborne, 1] - target[airborne])
+    assert np.all(near <= AIRBORNE["height_offset_m"] + env.start["height_perturbation_m"] + 1e-5), near.max()
+    airspeed = np.hypot(s[airborne, 2], s[airborne, 3])
+    assert np.all((airspeed > 37.9) & (airspeed < 40.1))
+    # The task file's own start again: every episode on the water.
+    env.reset(seed=2, options={"start": None})
+    assert "airborne" not in env.start and np.all(env._batch.state[:, 1] < 1.0)
+
+
 @pytest.mark.parametrize(
     ("task", "start", "field"),
     [
@@ -66,6 +91,9 @@ def test_ground_effect_start_ranges_are_honoured() -> None:
         ("ground_effect", {"speed_range_ms": None}, "start.speed_range_ms"),
         ("ground_effect", {"speed_range_ms": [30.0, 31.0, 32.0]}, "two numbers"),
         ("takeoff", {"bogus": 1.0}, "bogus"),
+        ("takeoff_v1", {"airborne": {**AIRBORNE, "fraction": 1.5}}, "start.airborne.fraction"),
+        ("takeoff_v1", {"airborne": {"fraction": 0.5}}, "speed_range_ms"),
+        ("ground_effect", {"airborne": AIRBORNE}, "start.airborne"),
     ],
 )
 def test_bad_starts_are_refused_and_change_nothing(task: str, start: dict, field: str) -> None:

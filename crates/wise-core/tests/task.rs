@@ -9,6 +9,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use wise_core::batch::{BatchConfig, BatchEngine, DEFAULT_DT, DEFAULT_SUBSTEPS, WORK_PER_BLOCK};
 use wise_core::state::{state, Controls, StateVector, H, STATE_DIM, THETA, U};
+use wise_core::task::batch::controls_to_action;
+use wise_core::task::config::{AirborneStart, StartConfig};
 use wise_core::task::episode::{Episode, LIFTOFF_HEIGHT_M};
 use wise_core::task::observation::hull_clearance;
 use wise_core::task::{
@@ -713,6 +715,126 @@ fn takeoff_v1_starts_differ_and_stay_inside_the_stated_distribution() {
     ep.start(&m, &v0, &v0.start, &rest, &mut rng);
     let band = v0.target.height_range_m.expect("a take-off band");
     assert_eq!(ep.target_height, 0.5 * (band[0] + band[1]));
+}
+
+/// Airborne starts drawn, of the take-off's reverse curriculum; their share must lie within
+/// this many binomial standard deviations of the fraction asked for.
+const SHARE_SIGMAS: f64 = 4.0;
+
+#[test]
+fn takeoff_airborne_starts_are_trimmed_near_the_target_in_the_share_asked_for() {
+    let m = model();
+    let mut cfg = task("takeoff_v1");
+    let (fraction, speeds, offset) = (0.3, [37.0, 42.0], 0.2);
+    let sc = StartConfig {
+        airborne: Some(AirborneStart {
+            fraction,
+            speed_range_ms: speeds,
+            height_offset_m: offset,
+        }),
+        ..cfg.start.clone()
+    };
+    sc.validate(cfg.kind).expect("a valid airborne start");
+    let rest = m.craft.rest_state();
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let mut airborne = 0;
+    for _ in 0..START_DRAWS {
+        let mut ep = Episode::default();
+        let s = ep.start(&m, &cfg, &sc, &rest, &mut rng);
+        if !ep.trimmed_start {
+            assert!(
+                s[H] - rest[H] <= sc.height_perturbation_m + GEOMETRY_TOL,
+                "a water start"
+            );
+            continue;
+        }
+        airborne += 1;
+        let airspeed = s[U].hypot(s[wise_core::state::W]);
+        assert!(
+            airspeed >= speeds[0] - 0.5 && airspeed <= speeds[1] + 0.5,
+            "airspeed {airspeed}"
+        );
+        let dh = (s[H] - ep.target_height).abs();
+        assert!(
+            dh <= offset + sc.height_perturbation_m + GEOMETRY_TOL,
+            "{dh} m off the target"
+        );
+        assert!(hull_clearance(&m, &s) > 0.0, "the hull clear of the water");
+    }
+    let n = START_DRAWS as f64;
+    let share = airborne as f64 / n;
+    let sigma = (fraction * (1.0 - fraction) / n).sqrt();
+    assert!(
+        (share - fraction).abs() < SHARE_SIGMAS * sigma,
+        "share {share} for {fraction}"
+    );
+    // Only the take-off takes them: the trimmed tasks start airborne anyway.
+    cfg = task("ground_effect");
+    let err = StartConfig {
+        airborne: sc.airborne.clone(),
+        ..cfg.start.clone()
+    }
+    .validate(cfg.kind)
+    .expect_err("refused");
+    assert!(err.to_string().contains("start.airborne"), "{err}");
+    // A bad fraction is named.
+    let mut bad = sc.clone();
+    bad.airborne.as_mut().unwrap().fraction = 1.5;
+    let err = bad.validate(TaskKind::Takeoff).expect_err("refused");
+    assert!(err.to_string().contains("start.airborne.fraction"), "{err}");
+}
+
+#[test]
+fn an_airborne_take_off_start_holding_its_trim_succeeds_after_the_hold() {
+    // Unperturbed airborne starts at the target: the trim's controls, held, keep the craft in
+    // the band at the success attitude, so every episode succeeds once the hold time is up.
+    // From 40 m/s: slower, wise18 trims nose-up beyond the 6 deg of the success attitude at
+    // the top of the band (6.2 deg at 2.46 m and 37-38 m/s).
+    let mut cfg = task("takeoff_v1");
+    cfg.start = StartConfig {
+        height_perturbation_m: 0.0,
+        pitch_perturbation_deg: 0.0,
+        pitch_rate_perturbation_dps: 0.0,
+        airborne: Some(AirborneStart {
+            fraction: 1.0,
+            speed_range_ms: [40.0, 42.0],
+            height_offset_m: 0.0,
+        }),
+        ..cfg.start.clone()
+    };
+    let n = 8;
+    let m = model();
+    let mut b = TaskBatch::new(
+        m.clone(),
+        cfg.clone(),
+        BatchConfig {
+            num_craft: n,
+            seed: 5,
+            num_threads: Some(1),
+            ..BatchConfig::default()
+        },
+        AutoReset::Disabled,
+    )
+    .expect("task batch");
+    b.reset(None, None).unwrap();
+    let trims: Vec<[f64; 2]> = b
+        .states()
+        .iter()
+        .map(|s| {
+            assert!(hull_clearance(&m, s) > 0.0, "airborne");
+            let c = Controls::new(s[wise_core::state::THROTTLE], s[wise_core::state::ELEVATOR]);
+            controls_to_action(&m, &c)
+        })
+        .collect();
+    let hold = (cfg.success.hold_time_s.unwrap() / b.control_dt()).round() as usize;
+    for k in 0..hold {
+        b.step(&trims).unwrap();
+        for (i, o) in b.outputs().enumerate() {
+            let ended = k + 1 == hold;
+            assert_eq!(o.success, ended, "craft {i} step {k}: success only once the hold is up");
+            assert_eq!(o.terminated, ended, "craft {i} step {k}");
+        }
+    }
 }
 
 #[test]

@@ -91,6 +91,32 @@ pub struct StartConfig {
     /// Ground effect and landing only: CG-height range of the trimmed start, m.
     #[serde(default, deserialize_with = "optional_range")]
     pub height_range_m: Option<[f64; 2]>,
+    /// Take-off only, optional: a share of the episodes starts in trimmed flight near the
+    /// drawn target instead of on the water (a reverse curriculum, [`AirborneStart`]). Absent:
+    /// every episode starts on the water, and nothing is drawn for it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub airborne: Option<AirborneStart>,
+}
+
+/// The take-off's airborne starts: in a share `fraction` of the episodes the craft starts
+/// trimmed in level flight (thrust and elevator at their trim, [`crate::trim::trim`]) at a speed
+/// drawn from `speed_range_ms` and a CG height drawn within `height_offset_m` of the episode's
+/// target, then perturbed as any start (`height_perturbation_m`, ...). A reverse curriculum
+/// (Florensa et al. 2017, "Reverse Curriculum Generation for Reinforcement Learning", CoRL):
+/// the agent meets the end of the task, holding the band, from the first updates, so the value
+/// of getting clear of the water is learned before the run through the hump finds it. A draw
+/// that does not trim starts on the water.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AirborneStart {
+    /// Probability that an episode starts airborne, in [0, 1].
+    pub fraction: f64,
+    /// Airspeed range of the trimmed start, m/s (wise18 trims level at 1.6-2.6 m from 37 m/s).
+    #[serde(deserialize_with = "range")]
+    pub speed_range_ms: [f64; 2],
+    /// The start's CG height is the target plus a uniform draw in [−a, a], m (default 0).
+    #[serde(default)]
+    pub height_offset_m: f64,
 }
 
 /// Targets.
@@ -332,6 +358,10 @@ fn to_pair<E: serde::de::Error>(v: Vec<f64>) -> std::result::Result<[f64; 2], E>
     }
 }
 
+fn range<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<[f64; 2], D::Error> {
+    to_pair(Vec::<f64>::deserialize(d)?)
+}
+
 fn optional_range<'de, D: Deserializer<'de>>(d: D) -> std::result::Result<Option<[f64; 2]>, D::Error> {
     Option::<Vec<f64>>::deserialize(d)?.map(to_pair).transpose()
 }
@@ -419,6 +449,18 @@ impl Checker {
         }
         if self.presence("start.height_range_m", &s.height_range_m, TRIMMED) {
             self.range("start.height_range_m", s.height_range_m.unwrap_or_default(), 0.0, 50.0);
+        }
+        // Optional for the take-off, refused elsewhere (the others start airborne anyway).
+        let airborne = s.airborne.as_ref().filter(|_| self.kind == TaskKind::Takeoff);
+        match airborne {
+            Some(a) => {
+                self.value("start.airborne.fraction", a.fraction, 0.0, 1.0);
+                self.range("start.airborne.speed_range_ms", a.speed_range_ms, 1.0, 200.0);
+                self.value("start.airborne.height_offset_m", a.height_offset_m, 0.0, 5.0);
+            }
+            None => {
+                self.presence("start.airborne", &s.airborne, &[]);
+            }
         }
     }
 }

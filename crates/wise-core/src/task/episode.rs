@@ -177,6 +177,10 @@ pub struct Episode {
     /// Landing: time with the hull clear of the water since the last contact after
     /// touchdown, s.
     pub dry_time: f64,
+    /// The episode started in trimmed flight (ground effect, landing, a take-off's airborne
+    /// start).
+    #[serde(default)]
+    pub trimmed_start: bool,
     /// Time held inside the success band, s.
     pub hold: f64,
     /// Φ at the current state.
@@ -213,6 +217,7 @@ impl Episode {
             uni(-sc.pitch_rate_perturbation_dps, sc.pitch_rate_perturbation_dps).to_radians(),
         );
         let tr = cfg.target.height_range_m.unwrap_or_default();
+        let mut trimmed = cfg.kind != TaskKind::Takeoff;
         let s = match (cfg.kind, sc.speed_range_ms.zip(sc.height_range_m)) {
             (TaskKind::GroundEffect | TaskKind::Landing, Some((vr, hr))) => {
                 let v = uni(vr[0], vr[1]);
@@ -250,11 +255,27 @@ impl Episode {
                 if let Some(vr) = sc.speed_range_ms {
                     s[U] = uni(vr[0], vr[1]);
                 }
+                // An airborne start (a reverse curriculum): trimmed near the target. Drawn
+                // only when asked for, so the streams of a task without one are as they were.
+                if let Some(a) = &sc.airborne {
+                    let airborne = rng.random::<f64>() < a.fraction;
+                    let mut uni = |lo: f64, hi: f64| lo + (hi - lo) * rng.random::<f64>();
+                    let v = uni(a.speed_range_ms[0], a.speed_range_ms[1]);
+                    let h = self.target_height + uni(-a.height_offset_m, a.height_offset_m);
+                    if let Some(p) = airborne.then(|| crate::trim::trim(model, v, h).ok()).flatten() {
+                        s = p.state;
+                        s[H] += dh;
+                        s[THETA] += dth;
+                        s[Q] += dq;
+                        trimmed = true;
+                    }
+                }
                 s
             }
         };
         *self = Episode {
             target_height: self.target_height,
+            trimmed_start: trimmed,
             ..Episode::default()
         };
         self.potential = self.potential_of(model, cfg, &s);
@@ -266,7 +287,7 @@ impl Episode {
     /// wing's height, so its velocity over the ground is the trim's plus the wind's (the gust
     /// and turbulence are the disturbance); then Φ of the start again.
     pub fn start_in(&mut self, model: &Model, cfg: &TaskConfig, s: &mut StateVector, local: &Local<'_>) {
-        if cfg.trimmed_start().is_some() && local.wind.is_some() {
+        if self.trimmed_start && local.wind.is_some() {
             let (st, ct) = s[THETA].sin_cos();
             let vh = local.mean_wind(model.craft.wing_height_sc(s[H], st, ct));
             s[U] += vh * ct;
