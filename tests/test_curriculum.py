@@ -174,3 +174,36 @@ def test_train_py_hands_env_kwargs_to_the_training_env(tmp_path) -> None:
     assert summary["env_kwargs"] == {"randomize": {}, "sea_state": 1}
     result = train("{randomize: {mass_factor: 9.0}}")
     assert result.returncode != 0 and "randomize.mass_factor" in result.stderr
+
+
+def _configs() -> list[tuple[str, str, dict]]:
+    """(config file, task id, section) of every training config under training/configs."""
+    from pathlib import Path
+
+    import yaml
+
+    root = Path(__file__).resolve().parents[1] / "training" / "configs"
+    out = []
+    for path in sorted(root.glob("*.yml")):
+        for task, section in yaml.safe_load(path.read_text()).items():
+            if isinstance(section, dict) and "curriculum" in section:
+                out.append((path.name, task, section))
+    return out
+
+
+def _label(value: object) -> str:
+    return value if isinstance(value, str) else ""
+
+
+@pytest.mark.parametrize(("config", "task", "section"), _configs(), ids=_label)
+def test_every_shipped_curriculum_stage_is_a_valid_start(config: str, task: str, section: dict) -> None:
+    """The stages of the configs in training/configs are start distributions the core accepts for
+    the task (a typo there would only fail after minutes of training), ordered by `until`."""
+    import gymnasium as gym
+
+    env = gym.make(task).unwrapped
+    untils = [stage["until"] for stage in section["curriculum"]]
+    limits = untils[:-1]
+    assert untils[-1] is None and limits == sorted(set(limits)), untils
+    for stage in section["curriculum"]:
+        env.reset(seed=0, options={"start": stage["start"]})

@@ -17,6 +17,7 @@ use crate::arrays::{self, write_readonly};
 use crate::error::{argument, IntoPy};
 use crate::guard::{interruptible, lock};
 use crate::simulator::count_arg;
+use wise_core::task::rows::OutputRows;
 
 const CLASS: &str = "TaskBatch";
 /// Snapshot kind of a `TaskBatch`.
@@ -93,57 +94,47 @@ impl TaskBatch {
         lock(&self.batch, CLASS)
     }
 
+    /// Write the outputs and states into the arrays Python reads (the core fills them, in
+    /// parallel, with the GIL released; the state array is read-only to Python between steps).
     fn publish(&self, py: Python<'_>, batch: &CoreBatch) -> PyResult<()> {
         let b = &self.buffers;
         let slice = |e: numpy::AsSliceError| argument("buffer", e.to_string());
-        {
+        let state = self.state.bind(py);
+        let flags = state.getattr("flags")?;
+        flags.setattr("writeable", true)?;
+        let written = (|| {
             let mut obs = b.obs.bind(py).try_readwrite().map_err(err)?;
             let mut fin = b.final_obs.bind(py).try_readwrite().map_err(err)?;
-            let (obs, fin) = (obs.as_slice_mut().map_err(slice)?, fin.as_slice_mut().map_err(slice)?);
-            for (i, o) in batch.outputs().enumerate() {
-                for k in 0..OBS_DIM {
-                    obs[i * OBS_DIM + k] = o.obs[k] as f32;
-                    fin[i * OBS_DIM + k] = o.final_obs[k] as f32;
-                }
-            }
-        }
-        let nt = TERM_NAMES.len();
-        let ne = EPISODE_NAMES.len();
-        let mut reward = b.reward.bind(py).try_readwrite().map_err(err)?;
-        let mut term = b.terminated.bind(py).try_readwrite().map_err(err)?;
-        let mut trunc = b.truncated.bind(py).try_readwrite().map_err(err)?;
-        let mut terms = b.terms.bind(py).try_readwrite().map_err(err)?;
-        let mut reason = b.reason.bind(py).try_readwrite().map_err(err)?;
-        let mut success = b.success.bind(py).try_readwrite().map_err(err)?;
-        let mut episode = b.episode.bind(py).try_readwrite().map_err(err)?;
-        let mut reset = b.reset.bind(py).try_readwrite().map_err(err)?;
-        let mut potential = b.potential.bind(py).try_readwrite().map_err(err)?;
-        let mut final_potential = b.final_potential.bind(py).try_readwrite().map_err(err)?;
-        let (reward, term, trunc, terms, reason, success, episode, reset, potential, final_potential) = (
-            reward.as_slice_mut().map_err(slice)?,
-            term.as_slice_mut().map_err(slice)?,
-            trunc.as_slice_mut().map_err(slice)?,
-            terms.as_slice_mut().map_err(slice)?,
-            reason.as_slice_mut().map_err(slice)?,
-            success.as_slice_mut().map_err(slice)?,
-            episode.as_slice_mut().map_err(slice)?,
-            reset.as_slice_mut().map_err(slice)?,
-            potential.as_slice_mut().map_err(slice)?,
-            final_potential.as_slice_mut().map_err(slice)?,
-        );
-        for (i, o) in batch.outputs().enumerate() {
-            reward[i] = o.reward;
-            term[i] = o.terminated;
-            trunc[i] = o.truncated;
-            terms[i * nt..(i + 1) * nt].copy_from_slice(&o.terms);
-            reason[i] = o.reason;
-            success[i] = o.success;
-            episode[i * ne..(i + 1) * ne].copy_from_slice(&o.episode);
-            reset[i] = o.reset;
-            potential[i] = o.potential;
-            final_potential[i] = o.final_potential;
-        }
-        write_readonly(self.state.bind(py), |out| batch.engine().copy_states_to(out))
+            let mut reward = b.reward.bind(py).try_readwrite().map_err(err)?;
+            let mut term = b.terminated.bind(py).try_readwrite().map_err(err)?;
+            let mut trunc = b.truncated.bind(py).try_readwrite().map_err(err)?;
+            let mut terms = b.terms.bind(py).try_readwrite().map_err(err)?;
+            let mut reason = b.reason.bind(py).try_readwrite().map_err(err)?;
+            let mut success = b.success.bind(py).try_readwrite().map_err(err)?;
+            let mut episode = b.episode.bind(py).try_readwrite().map_err(err)?;
+            let mut reset = b.reset.bind(py).try_readwrite().map_err(err)?;
+            let mut potential = b.potential.bind(py).try_readwrite().map_err(err)?;
+            let mut final_potential = b.final_potential.bind(py).try_readwrite().map_err(err)?;
+            let mut states = state.try_readwrite().map_err(err)?;
+            let rows = OutputRows {
+                obs: obs.as_slice_mut().map_err(slice)?,
+                final_obs: fin.as_slice_mut().map_err(slice)?,
+                reward: reward.as_slice_mut().map_err(slice)?,
+                terminated: term.as_slice_mut().map_err(slice)?,
+                truncated: trunc.as_slice_mut().map_err(slice)?,
+                terms: terms.as_slice_mut().map_err(slice)?,
+                reason: reason.as_slice_mut().map_err(slice)?,
+                success: success.as_slice_mut().map_err(slice)?,
+                episode: episode.as_slice_mut().map_err(slice)?,
+                reset: reset.as_slice_mut().map_err(slice)?,
+                potential: potential.as_slice_mut().map_err(slice)?,
+                final_potential: final_potential.as_slice_mut().map_err(slice)?,
+                states: states.as_slice_mut().map_err(slice)?,
+            };
+            py.detach(|| batch.write_rows(rows)).py()
+        })();
+        flags.setattr("writeable", false)?;
+        written
     }
 
     fn outputs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {

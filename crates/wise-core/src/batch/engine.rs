@@ -391,6 +391,11 @@ impl BatchEngine {
         self.serial_below
     }
 
+    /// Run `work` inside the engine's pool (its parallel iterators use the pool's threads).
+    pub fn install<R: Send>(&self, work: impl FnOnce() -> R + Send) -> R {
+        self.pool.install(work)
+    }
+
     /// Control step, s: dt × substeps.
     pub fn control_dt(&self) -> f64 {
         self.config.dt * self.config.substeps as f64

@@ -6,6 +6,7 @@ pub mod batch;
 pub mod config;
 pub mod episode;
 pub mod observation;
+pub mod rows;
 pub mod sensors;
 
 pub use batch::{

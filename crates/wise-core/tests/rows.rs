@@ -1,0 +1,161 @@
+//! `TaskBatch::write_rows`: the outputs written into flat buffers are the outputs, row for row,
+//! the same on one thread and on several, and a buffer of the wrong size is refused by name.
+
+use std::sync::Arc;
+
+use wise_core::batch::BatchConfig;
+use wise_core::state::STATE_DIM;
+use wise_core::task::rows::OutputRows;
+use wise_core::task::{AutoReset, TaskBatch, TaskConfig, EPISODE_NAMES, OBS_DIM, TERM_NAMES};
+use wise_core::{Craft, Environment, HydroMethod, Model, WiseError};
+
+/// Flat buffers for `n` craft.
+#[derive(Clone, PartialEq, Debug)]
+struct Buffers {
+    obs: Vec<f32>,
+    final_obs: Vec<f32>,
+    reward: Vec<f64>,
+    terminated: Vec<bool>,
+    truncated: Vec<bool>,
+    terms: Vec<f64>,
+    reason: Vec<u8>,
+    success: Vec<bool>,
+    episode: Vec<f64>,
+    reset: Vec<bool>,
+    potential: Vec<f64>,
+    final_potential: Vec<f64>,
+    states: Vec<f64>,
+}
+
+impl Buffers {
+    fn new(n: usize) -> Self {
+        Buffers {
+            obs: vec![f32::NAN; n * OBS_DIM],
+            final_obs: vec![f32::NAN; n * OBS_DIM],
+            reward: vec![f64::NAN; n],
+            terminated: vec![false; n],
+            truncated: vec![false; n],
+            terms: vec![f64::NAN; n * TERM_NAMES.len()],
+            reason: vec![255; n],
+            success: vec![false; n],
+            episode: vec![f64::NAN; n * EPISODE_NAMES.len()],
+            reset: vec![false; n],
+            potential: vec![f64::NAN; n],
+            final_potential: vec![f64::NAN; n],
+            states: vec![f64::NAN; n * STATE_DIM],
+        }
+    }
+
+    fn rows(&mut self) -> OutputRows<'_> {
+        OutputRows {
+            obs: &mut self.obs,
+            final_obs: &mut self.final_obs,
+            reward: &mut self.reward,
+            terminated: &mut self.terminated,
+            truncated: &mut self.truncated,
+            terms: &mut self.terms,
+            reason: &mut self.reason,
+            success: &mut self.success,
+            episode: &mut self.episode,
+            reset: &mut self.reset,
+            potential: &mut self.potential,
+            final_potential: &mut self.final_potential,
+            states: &mut self.states,
+        }
+    }
+
+    /// Bit patterns, so that NaN compares equal to itself.
+    fn bits(&self) -> Vec<u64> {
+        let f32s = self.obs.iter().chain(&self.final_obs).map(|v| v.to_bits() as u64);
+        let f64s = [
+            &self.reward,
+            &self.terms,
+            &self.episode,
+            &self.potential,
+            &self.final_potential,
+            &self.states,
+        ]
+        .into_iter()
+        .flat_map(|v| v.iter().map(|x| x.to_bits()));
+        let flags = [&self.terminated, &self.truncated, &self.success, &self.reset]
+            .into_iter()
+            .flat_map(|v| v.iter().map(|&b| b as u64));
+        f32s.chain(f64s)
+            .chain(flags)
+            .chain(self.reason.iter().map(|&r| r as u64))
+            .collect()
+    }
+}
+
+fn batch(n: usize, threads: usize, serial_below: usize) -> TaskBatch {
+    let craft = Arc::new(Craft::load("wise18").unwrap());
+    let model = Model::new(craft, Environment::default(), HydroMethod::Planing);
+    let config = BatchConfig {
+        num_craft: n,
+        num_threads: Some(threads),
+        seed: 9,
+        ..BatchConfig::default()
+    };
+    let mut cfg = TaskConfig::load("ground_effect").unwrap();
+    // Short episodes, so that some craft end and reset within the steps below.
+    cfg.time_limit_s = 0.5;
+    let mut b = TaskBatch::new(model, cfg, config, AutoReset::SameStep).unwrap();
+    b.set_serial_below(serial_below);
+    b.reset(None, None).unwrap();
+    b
+}
+
+#[test]
+fn written_rows_are_the_outputs_on_any_number_of_threads() {
+    let n = 37; // not a multiple of the thread count: a short last part
+    let mut serial = batch(n, 1, 1);
+    let mut parallel = batch(n, 3, 1);
+    let mut resets = 0;
+    for step in 0..12 {
+        let actions: Vec<[f64; 2]> = (0..n).map(|i| [((i + step) % 5) as f64 / 2.0 - 1.0, 0.1]).collect();
+        serial.step(&actions).unwrap();
+        parallel.step(&actions).unwrap();
+        let (mut a, mut b) = (Buffers::new(n), Buffers::new(n));
+        serial.write_rows(a.rows()).unwrap();
+        parallel.write_rows(b.rows()).unwrap();
+        assert_eq!(a.bits(), b.bits(), "step {step}: one thread and three");
+        resets += a.reset.iter().filter(|&&r| r).count();
+        for (i, (o, s)) in serial.outputs().zip(serial.states()).enumerate() {
+            assert_eq!(a.reward[i].to_bits(), o.reward.to_bits());
+            assert_eq!(
+                (a.terminated[i], a.truncated[i], a.reset[i]),
+                (o.terminated, o.truncated, o.reset)
+            );
+            assert_eq!((a.reason[i], a.success[i]), (o.reason, o.success));
+            for k in 0..OBS_DIM {
+                assert_eq!(a.obs[i * OBS_DIM + k], o.obs[k] as f32, "craft {i} obs {k}");
+                assert_eq!(a.final_obs[i * OBS_DIM + k], o.final_obs[k] as f32);
+            }
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            let (nt, ne) = (TERM_NAMES.len(), EPISODE_NAMES.len());
+            assert_eq!(bits(&a.terms[i * nt..(i + 1) * nt]), bits(&o.terms));
+            // NaN where the episode has not ended.
+            assert_eq!(bits(&a.episode[i * ne..(i + 1) * ne]), bits(&o.episode));
+            assert_eq!(a.potential[i].to_bits(), o.potential.to_bits());
+            assert_eq!(a.final_potential[i].to_bits(), o.final_potential.to_bits());
+            assert_eq!(&a.states[i * STATE_DIM..(i + 1) * STATE_DIM], s.as_slice());
+        }
+    }
+    assert!(resets > 0, "some episodes ended and reset");
+}
+
+#[test]
+fn a_buffer_of_the_wrong_size_is_refused_by_name() {
+    let b = batch(4, 2, 1);
+    let mut buffers = Buffers::new(4);
+    buffers.episode.pop();
+    let before = buffers.clone();
+    match b.write_rows(buffers.rows()) {
+        Err(WiseError::InvalidArgument { argument, message }) => {
+            assert_eq!(argument, "episode");
+            assert!(message.contains(&format!("4 × {}", EPISODE_NAMES.len())), "{message}");
+        }
+        other => panic!("expected InvalidArgument, got {other:?}"),
+    }
+    assert_eq!(buffers.bits(), before.bits(), "nothing written");
+}
