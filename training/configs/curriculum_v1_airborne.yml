@@ -4,12 +4,12 @@
 # 0-26 m/s as in curriculum_v1.yml; then the task file's own start. The idea: meet the end of the
 # task (holding the band) from the first updates, so that the value of getting clear of the water
 # is known before the run through the hump finds it.
-# Results over training seeds 0-4 (five runs at once on two cores, 32 M steps each, about 48 min
+# Results over training seeds 0-4 (five runs at once on two cores, 32 M steps each, 2571-2652 s
 # of wall time per run so shared; benchmarks/curriculum_takeoff_v1.md): it does not make the
-# take-off reliable. Seed 0 learns it (see the table there), the other four do not: three never
-# leave the water (stuck on the hump at full throttle, nose up) and one flies without holding the
-# band. The airborne starts are learned (a trimmed start is held), the run through the hump and
-# the rotation are not: the same traps as without them.
+# take-off reliable, 0 % of the suite on all five. Seed 0 reached 78 % of the periodic evaluation
+# at 28 M steps and lost it by 32 M; seed 1 flies without holding the band; seeds 2-4 never leave
+# the water (stuck on the hump at full throttle, nose up). The airborne starts are held; the run
+# through the hump and the rotation are not learned any better: the same traps as without them.
 #
 #   python training/train.py --task WiSE-TakeOff-v1 --algo ppo --config training/configs/curriculum_v1_airborne.yml \
 #       --out runs/air-seed0 --seed 0 --threads 1 --torch-threads 1 --no-progress
