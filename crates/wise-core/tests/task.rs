@@ -804,18 +804,7 @@ fn an_airborne_take_off_start_holding_its_trim_succeeds_after_the_hold() {
     };
     let n = 8;
     let m = model();
-    let mut b = TaskBatch::new(
-        m.clone(),
-        cfg.clone(),
-        BatchConfig {
-            num_craft: n,
-            seed: 5,
-            num_threads: Some(1),
-            ..BatchConfig::default()
-        },
-        AutoReset::Disabled,
-    )
-    .expect("task batch");
+    let mut b = batch(&cfg, n, 1, 5, AutoReset::Disabled);
     b.reset(None, None).unwrap();
     let trims: Vec<[f64; 2]> = b
         .states()

@@ -287,6 +287,11 @@ impl TaskBatch {
         self.crafts.iter().map(|c| &c.out)
     }
 
+    /// The outputs of the craft in `range`.
+    pub(super) fn outputs_in(&self, range: std::ops::Range<usize>) -> impl Iterator<Item = &CraftOutput> {
+        self.crafts[range].iter().map(|c| &c.out)
+    }
+
     /// The start distribution of every reset from now on (explicit and automatic): `Some` a
     /// curriculum's, validated as the task file's `[start]` would be; `None` the task file's.
     pub fn set_start(&mut self, start: Option<StartConfig>) -> Result<()> {

@@ -166,12 +166,11 @@ impl TaskBatch {
             rest = tail;
             start += len;
         }
-        let outputs: Vec<&CraftOutput> = self.outputs().collect();
         let states = self.states();
         engine.install(|| {
             use rayon::prelude::*;
             parts.into_par_iter().for_each(|(start, len, part)| {
-                part.fill(outputs[start..start + len].iter().copied(), &states[start..start + len]);
+                part.fill(self.outputs_in(start..start + len), &states[start..start + len]);
             });
         });
         Ok(())
