@@ -6,12 +6,18 @@
 The config is a YAML file in the form RL Zoo users know: one section per task id, with ``n_envs``,
 ``n_timesteps``, ``policy``, ``normalize`` (VecNormalize), ``policy_kwargs`` (a Python dict literal),
 ``env_kwargs`` (arguments of the environment, e.g. ``randomize: {}``) and the algorithm's keyword
-arguments, plus two keys of this script's own: ``pretrain`` (start from imitation of a baseline,
-DAgger) and ``curriculum`` (start distributions by stage, set on the training env through
-``WiseVecEnv.set_start``). The run writes TensorBoard logs, checkpoints, a periodic
+arguments, plus keys of this script's own: ``pretrain`` (start from imitation of a baseline,
+DAgger), ``curriculum`` (start distributions by stage, set on the training env through
+``WiseVecEnv.set_start``), ``init_from`` (a model.zip to start from, with the ``vecnormalize.pkl``
+beside it: fine-tuning a policy of another task, RL Zoo's ``--trained-agent``) and ``keep``
+(``last``, the default, or ``best``: the policy of the periodic evaluation with the highest success
+rate, ties to the higher return, is the one saved).
+``learning_rate``, ``clip_range`` and ``ent_coef`` may be written ``lin_<value>`` as in RL Zoo:
+falling linearly from the value to 0 over the run (the entropy coefficient by a callback, as SB3
+takes a schedule only for the first two). The run writes TensorBoard logs, checkpoints, a periodic
 evaluation through the benchmark harness (seeds 5000+, apart from the README's suite at 10 000+),
 and finally ``model.zip`` with ``vecnormalize.pkl`` beside it and ``training.json`` (the command,
-the wall time and the last evaluation).
+the wall time, the evaluations and which one was kept).
 """
 
 from __future__ import annotations
@@ -109,8 +115,45 @@ class Curriculum(BaseCallback):
             )
 
 
+def linear_schedule(text: object, key: str) -> float | None:
+    """The initial value of RL Zoo's ``lin_<value>`` (a linear fall to 0 over the run), or None
+    when ``text`` is a plain number."""
+    if not (isinstance(text, str) and text.startswith("lin_")):
+        return None
+    try:
+        value = float(text[4:])
+    except ValueError:
+        raise SystemExit(f"{key}: expected a number or lin_<number>, got {text!r}") from None
+    if not value >= 0.0:
+        raise SystemExit(f"{key}: expected a value >= 0 after lin_, got {text!r}")
+    return value
+
+
+class EntropySchedule(BaseCallback):
+    """The entropy coefficient falling linearly from ``initial`` to 0 over the run: exploration
+    early (off the water), none left for the hold, where the policy's spread is the error."""
+
+    def __init__(self, initial: float, total: int) -> None:
+        super().__init__()
+        self.initial, self.total = initial, total
+
+    def _apply(self) -> None:
+        self.model.ent_coef = self.initial * max(0.0, 1.0 - self.num_timesteps / self.total)
+
+    def _on_training_start(self) -> None:
+        self._apply()
+
+    def _on_rollout_end(self) -> None:  # before each update
+        self._apply()
+        self.logger.record("train/ent_coef", self.model.ent_coef)
+
+    def _on_step(self) -> bool:
+        return True
+
+
 class HarnessEval(BaseCallback):
-    """Every ``every`` steps, score the current policy with the benchmark harness."""
+    """Every ``every`` steps, score the current policy with the benchmark harness; with ``keep_best``
+    the best policy so far (success rate, then return) is saved to ``best_dir``."""
 
     def __init__(
         self,
@@ -119,10 +162,13 @@ class HarnessEval(BaseCallback):
         episodes: int,
         normalizer: VecNormalize | None,
         env_kwargs: dict | None = None,
+        best_dir: Path | None = None,
     ) -> None:
         super().__init__()
         self.task, self.every, self.episodes, self.normalizer = task, every, episodes, normalizer
         self.env_kwargs = env_kwargs or {}
+        self.best_dir = best_dir
+        self.best: dict | None = None
         self.last_eval = 0
         self.history: list[dict] = []
 
@@ -140,7 +186,21 @@ class HarnessEval(BaseCallback):
         if getattr(self.model, "_logger", None) is not None:  # set once learning has started
             for key in ("success_rate", "crash_rate", "height_rmse_m", "mean_return", "water_contact_rate"):
                 self.logger.record(f"harness/{key}", s[key])
+        if self.best_dir is not None and (
+            self.best is None
+            or (s["success_rate"], s["mean_return"]) > (self.best["success_rate"], self.best["mean_return"])
+        ):
+            self.best = s
+            self.save_to(self.best_dir)
         return s
+
+    def save_to(self, folder: Path) -> None:
+        """The current policy (marked for the harness) and its normaliser into ``folder``."""
+        folder.mkdir(parents=True, exist_ok=True)
+        self.model.trained_with_vecnormalize = self.normalizer is not None
+        self.model.save(folder / "model.zip")
+        if self.normalizer is not None:
+            self.normalizer.save(str(folder / "vecnormalize.pkl"))
 
     def _on_step(self) -> bool:
         if self.num_timesteps - self.last_eval >= self.every:
@@ -220,6 +280,23 @@ def pretrain_from_controller(
     }
 
 
+def start_from(model, norm: VecNormalize | None, path: Path) -> None:
+    """The policy and value networks of the model at ``path`` (same spaces and architecture), and the
+    observation and return statistics of the ``vecnormalize.pkl`` beside it into ``norm``, which goes
+    on updating them on the new task."""
+    import pickle
+
+    model.set_parameters(str(path), exact_match=True, device="cpu")
+    stats = path.parent / "vecnormalize.pkl"
+    if norm is None:
+        return
+    if not stats.is_file():
+        raise SystemExit(f"init_from: {path} has no vecnormalize.pkl beside it, and this run normalises")
+    with stats.open("rb") as f:
+        old = pickle.load(f)
+    norm.obs_rms, norm.ret_rms = old.obs_rms, old.ret_rms
+
+
 def load_config(path: Path, task: str) -> dict:
     with path.open() as f:
         cfg = yaml.safe_load(f)
@@ -267,6 +344,7 @@ def main(argv: list[str] | None = None) -> int:
     args = p.parse_args(argv)
 
     hp = load_config(args.config, args.task)
+    written = dict(hp)  # as the file writes them (``lin_...`` schedules become callables below)
     n_envs = int(hp.pop("n_envs", 16))
     total = int(args.timesteps if args.timesteps is not None else float(hp.pop("n_timesteps")))
     hp.pop("n_timesteps", None)
@@ -276,6 +354,21 @@ def main(argv: list[str] | None = None) -> int:
     hp.pop("eval_every", None)
     pretrain = hp.pop("pretrain", None)
     curriculum = hp.pop("curriculum", None)
+    keep = hp.pop("keep", "last")
+    init_from = hp.pop("init_from", None)
+    if init_from is not None and not Path(init_from).is_file():
+        raise SystemExit(f"init_from: expected the path of a model.zip, got {init_from!r} (no such file)")
+    if keep not in ("last", "best"):
+        raise SystemExit(f"keep: expected 'last' or 'best', got {keep!r}")
+    for key in ("learning_rate", "clip_range"):
+        initial = linear_schedule(hp.get(key), key)
+        if initial is not None:
+            hp[key] = lambda progress_remaining, v=initial: progress_remaining * v
+    ent_initial = linear_schedule(hp.get("ent_coef"), "ent_coef")
+    if ent_initial is not None:
+        if args.algo != "ppo":
+            raise SystemExit(f"ent_coef: lin_<value> is a schedule of PPO's coefficient, not {args.algo}'s")
+        hp["ent_coef"] = ent_initial
     # RL Zoo's key: arguments of the environment (e.g. `randomize: {}`), for training and its evaluations.
     env_kwargs = hp.pop("env_kwargs", None) or {}
     out = args.out or Path("models") / args.task
@@ -296,7 +389,13 @@ def main(argv: list[str] | None = None) -> int:
     model = ALGOS[args.algo](
         policy, env, seed=args.seed, device="cpu", tensorboard_log=str(out / "tb"), verbose=0, **hp
     )
-    harness = HarnessEval(args.task, eval_every, args.eval_episodes, norm, env_kwargs)
+    best_dir = out / "best" if keep == "best" else None
+    harness = HarnessEval(args.task, eval_every, args.eval_episodes, norm, env_kwargs, best_dir)
+    if init_from is not None:
+        start_from(model, norm, Path(init_from))
+        harness.init_callback(model)
+        s = harness.score()
+        print(f"initialised from {init_from}; success {s['success_rate']:.1%}", flush=True)
     checkpoints = CheckpointCallback(
         save_freq=max(eval_every // n_envs, 1),
         save_path=str(out / "checkpoints"),
@@ -319,14 +418,19 @@ def main(argv: list[str] | None = None) -> int:
         s = harness.score()
         print(f"behaviour cloning: {pretrained}; success {s['success_rate']:.1%}", flush=True)
     callbacks = [harness, checkpoints] + ([Curriculum(curriculum)] if curriculum else [])
+    if ent_initial is not None:
+        callbacks.append(EntropySchedule(ent_initial, total))
     model.learn(total, callback=CallbackList(callbacks), progress_bar=not args.no_progress)
     wall = time.perf_counter() - start
-    # Marks the model so that the harness refuses to score it on raw observations.
-    model.trained_with_vecnormalize = norm is not None
-    model.save(out / "model.zip")
-    if norm is not None:
-        norm.save(str(out / "vecnormalize.pkl"))
     final = harness.score()
+    # Marks the model so that the harness refuses to score it on raw observations.
+    harness.save_to(out)
+    kept = final
+    if best_dir is not None and harness.best is not None:
+        kept = harness.best
+        for name in ("model.zip", "vecnormalize.pkl"):
+            if (best_dir / name).exists():
+                (out / name).write_bytes((best_dir / name).read_bytes())
     summary = {
         "command": " ".join(
             shlex.quote(a)
@@ -338,11 +442,14 @@ def main(argv: list[str] | None = None) -> int:
         "wall_time_s": round(wall, 1),
         "torch_threads": torch_threads,
         "config": str(args.config),
-        "hyperparameters": {k: repr(v) for k, v in hp.items()},
+        "hyperparameters": {k: repr(written.get(k, v)) for k, v in hp.items()},
         "env_kwargs": env_kwargs,
         "pretraining": pretrained,
+        "init_from": init_from,
         "eval_seed": TRAINING_EVAL_SEED,
         "final_training_eval": final,
+        "kept": keep,
+        "kept_eval": kept,
         "history": harness.history,
     }
     (out / "training.json").write_text(json.dumps(summary, indent=2) + "\n")
