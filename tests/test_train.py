@@ -95,3 +95,39 @@ def test_init_from_carries_the_policy_and_its_normaliser(tmp_path) -> None:
 def test_init_from_a_missing_model_is_refused_by_name(tmp_path) -> None:
     result = _train(tmp_path, f"  init_from: {tmp_path / 'nothing.zip'}\n", timesteps=64)
     assert result.returncode != 0 and "init_from" in result.stderr and "no such file" in result.stderr
+
+
+def test_the_bounded_mean_policy_keeps_its_mean_inside_the_action_box(tmp_path) -> None:
+    """wise_gym.policies.BoundedMeanPolicy: whatever the head's weights, the Gaussian's mean lies in
+    (-1, 1) where MlpPolicy's does not; it learns, saves and loads as SB3's own (PPO.load finds the
+    class), and gSDE is refused by name."""
+    import numpy as np
+    import torch
+    from stable_baselines3 import PPO
+
+    from wise_gym.policies import POLICIES, BoundedMeanPolicy
+    from wise_gym.sb3 import WiseVecEnv
+
+    assert POLICIES["BoundedMeanPolicy"] is BoundedMeanPolicy
+    env = WiseVecEnv("WiSE-TakeOff-v1", num_envs=8, num_threads=1)
+    obs = torch.as_tensor(env.reset(), dtype=torch.float32)
+    means = {}
+    for name, policy in (("bounded", BoundedMeanPolicy), ("mlp", "MlpPolicy")):
+        model = PPO(policy, env, n_steps=64, batch_size=128, n_epochs=1, seed=0, device="cpu")
+        head = model.policy.action_net[0] if name == "bounded" else model.policy.action_net
+        with torch.no_grad():
+            head.bias.fill_(3.0)
+            means[name] = model.policy.get_distribution(obs).distribution.mean.numpy()
+    assert np.all(np.abs(means["bounded"]) < 1.0) and np.all(means["mlp"] > 2.0)
+
+    model = PPO(BoundedMeanPolicy, env, n_steps=64, batch_size=128, n_epochs=1, seed=0, device="cpu")
+    model.learn(512)
+    model.save(tmp_path / "model.zip")
+    loaded = PPO.load(tmp_path / "model.zip", device="cpu")
+    assert isinstance(loaded.policy, BoundedMeanPolicy)
+    raw = env.reset()
+    assert np.array_equal(
+        model.predict(raw, deterministic=True)[0], loaded.predict(raw, deterministic=True)[0]
+    )
+    with pytest.raises(ValueError, match="use_sde"):
+        PPO(BoundedMeanPolicy, env, use_sde=True, device="cpu")

@@ -38,6 +38,7 @@ from stable_baselines3.common.callbacks import BaseCallback, CallbackList, Check
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
 from wise_gym.benchmark import evaluate
+from wise_gym.policies import POLICIES
 from wise_gym.sb3 import WiseVecEnv
 
 ALGOS = {"ppo": PPO, "sac": SAC}
@@ -349,6 +350,7 @@ def main(argv: list[str] | None = None) -> int:
     total = int(args.timesteps if args.timesteps is not None else float(hp.pop("n_timesteps")))
     hp.pop("n_timesteps", None)
     policy = hp.pop("policy", "MlpPolicy")
+    policy = POLICIES.get(policy, policy)  # wise_gym.policies' own, by name; else SB3's
     normalize = hp.pop("normalize", True)
     eval_every = int(args.eval_every or hp.pop("eval_every", max(total // 10, 1)))
     hp.pop("eval_every", None)
