@@ -15,6 +15,7 @@
 //! - [`propulsion`], [`actuators`]: thrust and the actuator lags;
 //! - [`dynamics`]: forces and the state derivative;
 //! - [`integrator`]: RK4 and the adaptive reference;
+//! - [`kernel`]: the SIMD kernel of the free-flight regime over lanes of craft;
 //! - [`trim`], [`linearize`], [`report`]: steady flight, Jacobians, the stability report;
 //! - [`sea`], [`wind`]: waves and the air near the surface;
 //! - [`weather`]: one craft's sea and wind over its episode, and what its equations see;
@@ -34,6 +35,7 @@ pub mod files;
 pub mod hydro;
 pub mod integrator;
 pub mod interp;
+pub mod kernel;
 pub mod linearize;
 pub mod mppi;
 pub mod propulsion;

@@ -30,7 +30,7 @@ pub enum ThrustLaw {
 /// Most Newton steps of the momentum equation: from the upper bound it starts at, the error after
 /// six is below 1e-12 of v over 0 ≤ V ≤ 100 m/s for any craft file's disk loading; it stops sooner
 /// once a step is below 1e-12 of v (the next would be at rounding).
-const MOMENTUM_NEWTON_STEPS: usize = 6;
+pub(crate) const MOMENTUM_NEWTON_STEPS: usize = 6;
 
 /// The engine and propellers of a craft.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -22,39 +22,39 @@ pub fn helmbold_slope(section_slope: f64, aspect_ratio: f64) -> f64 {
 /// Parameters of the analytic model, in SI and radians (see [`WingConfig`], [`TailConfig`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct AnalyticAero {
-    chord: f64,
+    pub(crate) chord: f64,
     /// 1/c, 1/m.
-    inv_chord: f64,
+    pub(crate) inv_chord: f64,
     /// (sin, cos) of the incidence.
-    incidence_sin_cos: (f64, f64),
+    pub(crate) incidence_sin_cos: (f64, f64),
     /// i − α₀: the wing's angle from zero lift is α + this, rad.
-    alpha_w_offset: f64,
+    pub(crate) alpha_w_offset: f64,
     /// The free-air lift slope of the wing (Helmbold), 1/rad.
-    wing_slope_free: f64,
+    pub(crate) wing_slope_free: f64,
     /// The wing's induced-drag factor in free air, 1/(π e A).
-    wing_induced: f64,
-    cd0: f64,
-    cm0: f64,
-    ac_x: f64,
-    ac_z: f64,
+    pub(crate) wing_induced: f64,
+    pub(crate) cd0: f64,
+    pub(crate) cm0: f64,
+    pub(crate) ac_x: f64,
+    pub(crate) ac_z: f64,
     /// The wing's separation weight (its stall angle and sharpness).
-    wing_separation: Separation,
+    pub(crate) wing_separation: Separation,
     /// (sin, cos) of incidence − zero-lift angle: α_w from α by the angle sum.
-    wing_offset_sin_cos: (f64, f64),
+    pub(crate) wing_offset_sin_cos: (f64, f64),
     /// The tail's separation weight.
-    tail_separation: Separation,
-    ground_effect: GroundEffect,
-    cmq_wing: f64,
-    tail_ratio: f64,
-    tail_x: f64,
-    tail_z: f64,
-    tail_incidence: f64,
-    tail_slope: f64,
+    pub(crate) tail_separation: Separation,
+    pub(crate) ground_effect: GroundEffect,
+    pub(crate) cmq_wing: f64,
+    pub(crate) tail_ratio: f64,
+    pub(crate) tail_x: f64,
+    pub(crate) tail_z: f64,
+    pub(crate) tail_incidence: f64,
+    pub(crate) tail_slope: f64,
     /// The tail's induced-drag factor, 1/(π e_t A_t).
-    tail_induced: f64,
+    pub(crate) tail_induced: f64,
     /// Downwash per unit of φ C_L, k_ε 2/(π A).
-    downwash_gain: f64,
-    elevator_effectiveness: f64,
+    pub(crate) downwash_gain: f64,
+    pub(crate) elevator_effectiveness: f64,
 }
 
 /// Parts of the analytic model's answer, for reports and plots.

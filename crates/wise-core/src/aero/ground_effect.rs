@@ -36,11 +36,11 @@ pub const OUT_OF_GROUND_EFFECT_H_OVER_B: f64 = 0.5;
 /// The ground-effect factors of one wing (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GroundEffect {
-    lift: [f64; 3],
-    induced: [f64; 3],
-    pitch: [f64; 2],
-    pitch_half_height: f64,
-    chord_point: f64,
+    pub(crate) lift: [f64; 3],
+    pub(crate) induced: [f64; 3],
+    pub(crate) pitch: [f64; 2],
+    pub(crate) pitch_half_height: f64,
+    pub(crate) chord_point: f64,
 }
 
 impl GroundEffect {

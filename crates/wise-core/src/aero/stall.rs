@@ -17,8 +17,8 @@ pub fn separation_weight(alpha: f64, alpha_stall: f64, sharpness: f64) -> f64 {
 /// n = c(E + 1/E) + c² (exact algebra; σ → 1 where E overflows).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Separation {
-    sharpness: f64,
-    c: f64,
+    pub(crate) sharpness: f64,
+    pub(crate) c: f64,
 }
 
 impl Separation {

@@ -1,0 +1,129 @@
+//! Runtime dispatch of the flight kernel: one AVX2 + FMA instantiation when the CPU has them
+//! (`is_x86_feature_detected!`), a baseline one otherwise (SSE2 on x86-64, whatever the target
+//! guarantees elsewhere). The shipped build sets no global target feature, so wheels stay
+//! portable; only the one function below is compiled for AVX2.
+//!
+//! Both instantiations compile the same [`flight::step_lanes`] from basic IEEE operations only
+//! (no `mul_add`, which the baseline would turn into a libm call, and no contraction, which Rust
+//! never does on its own): enabling `fma` lets LLVM use the wider registers and instructions but
+//! changes no rounding, so the two give the same bits (`tests/kernel_step.rs` checks it).
+
+use super::flight::{self, FlightConstants, LaneBlock};
+use super::lanes::{F4, LANES, M4};
+use crate::dynamics::Model;
+use crate::state::STATE_DIM;
+
+/// An instruction set the kernel is compiled for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    /// x86-64 with AVX2 and FMA (x86-64-v3): four f64 lanes in one 256-bit register.
+    Avx2Fma,
+    /// What the target guarantees (SSE2 on x86-64: two 128-bit halves).
+    Baseline,
+}
+
+impl Isa {
+    /// The best instruction set this CPU has.
+    pub fn detect() -> Isa {
+        if Isa::Avx2Fma.available() {
+            Isa::Avx2Fma
+        } else {
+            Isa::Baseline
+        }
+    }
+
+    /// Whether this CPU can run it.
+    pub fn available(self) -> bool {
+        match self {
+            Isa::Baseline => true,
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma => is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma"),
+            #[cfg(not(target_arch = "x86_64"))]
+            Isa::Avx2Fma => false,
+        }
+    }
+
+    /// Its name: `"avx2+fma"` or `"baseline"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Isa::Avx2Fma => "avx2+fma",
+            Isa::Baseline => "baseline",
+        }
+    }
+}
+
+/// The flight kernel of one model, with the instruction set it runs on.
+#[derive(Debug, Clone)]
+pub struct FlightKernel {
+    constants: FlightConstants,
+    isa: Isa,
+}
+
+impl FlightKernel {
+    /// The kernel of `model` on the best instruction set of this CPU; `None` when the kernel
+    /// does not cover the model ([`FlightConstants::new`]).
+    pub fn new(model: &Model) -> Option<Self> {
+        Self::with_isa(model, Isa::detect())
+    }
+
+    /// The kernel of `model` on `isa`; `None` when the kernel does not cover the model or this
+    /// CPU lacks `isa`.
+    pub fn with_isa(model: &Model, isa: Isa) -> Option<Self> {
+        if !isa.available() {
+            return None;
+        }
+        Some(FlightKernel {
+            constants: FlightConstants::new(model)?,
+            isa,
+        })
+    }
+
+    /// The instruction set it runs on.
+    pub fn isa(&self) -> Isa {
+        self.isa
+    }
+
+    /// The model's constants.
+    pub fn constants(&self) -> &FlightConstants {
+        &self.constants
+    }
+
+    /// One control step of `substeps` RK4 steps of `dt` s for the [`LANES`] craft of `block`:
+    /// their new states (`[j].0[l]` entry j of lane l) and which lanes are good (hull clear of the
+    /// water at every stage, result finite). A lane that is not good must be recomputed by the
+    /// scalar path from its start state.
+    pub fn step(&self, block: &LaneBlock, dt: f64, substeps: usize) -> ([F4; STATE_DIM], [bool; LANES]) {
+        let (y, good) = match self.isa {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma => {
+                #[allow(unsafe_code)]
+                // SAFETY: `Isa::Avx2Fma` is only ever stored by `with_isa`, after
+                // `is_x86_feature_detected!` found AVX2 and FMA on this CPU.
+                unsafe {
+                    step_avx2(&self.constants, &block.state, &block.controls, dt, substeps)
+                }
+            }
+            _ => step_baseline(&self.constants, &block.state, &block.controls, dt, substeps),
+        };
+        (y, good.0)
+    }
+}
+
+/// [`flight::step_lanes`] compiled for AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn step_avx2(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; 2], dt: f64, substeps: usize) -> ([F4; STATE_DIM], M4) {
+    flight::step_lanes(k, s, c, dt, substeps)
+}
+
+/// [`flight::step_lanes`] compiled for the target's baseline.
+#[inline(never)]
+fn step_baseline(
+    k: &FlightConstants,
+    s: &[F4; STATE_DIM],
+    c: &[F4; 2],
+    dt: f64,
+    substeps: usize,
+) -> ([F4; STATE_DIM], M4) {
+    flight::step_lanes(k, s, c, dt, substeps)
+}

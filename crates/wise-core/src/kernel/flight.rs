@@ -1,0 +1,321 @@
+//! The free-flight right-hand side and RK4 over [`LANES`] craft in structure-of-arrays form.
+//!
+//! The same equations as the scalar path ([`crate::dynamics::Model::derivatives`] with
+//! [`crate::aero::AnalyticAero::breakdown_sc`], [`crate::propulsion::Propulsion::thrust_at_power`]
+//! and [`crate::actuators::Actuators`]) in the same order of operations, for the one regime where
+//! most of them vanish: calm water, still air, the file's craft, air density above 0 and the hull
+//! clear of the water, where every water force is exactly zero (the `hydrostatic` and `planing`
+//! methods return before computing any when the lowest keel corner is at or above the water; the
+//! `strip` method's sections are all dry then, so its sums stay zero). Branches are selects; the
+//! only differences from the scalar path are the transcendental functions ([`super::math`] against
+//! the platform's libm), a few ulp each.
+
+use super::lanes::{F4, LANES, M4};
+use super::math::{atan, atan2, cbrt, exp, sin_cos};
+use crate::actuators::Actuators;
+use crate::aero::stall::Separation;
+use crate::aero::{AeroModel, AnalyticAero};
+use crate::dynamics::Model;
+use crate::propulsion::{Propulsion, ThrustLaw};
+use crate::state::{StateVector, CONTROL_DIM, ELEVATOR, H, Q, STATE_DIM, THETA, THROTTLE, U, W, X};
+
+/// Least height, m, of the hull's lowest keel corner above the calm water at every RK stage of a
+/// step for the kernel to keep a lane (the scalar path switches the water off at 0; the margin
+/// keeps lanes whose sines differ from the scalar's by an ulp off the boundary).
+pub const CLEARANCE_MARGIN: f64 = 1e-6;
+
+/// Lowest airspeed used for rate terms, m/s (as in [`crate::aero::analytic`]).
+const MIN_RATE_AIRSPEED: f64 = 1.0;
+
+/// Everything about a craft in its surroundings that the flight equations need, hoisted out of
+/// the lanes once per engine.
+#[derive(Debug, Clone)]
+pub struct FlightConstants {
+    /// Gravity, m/s².
+    g: f64,
+    /// ½ρ of the air, kg/m³.
+    half_rho: f64,
+    /// Air density, kg/m³ (> 0).
+    rho: f64,
+    /// Head wind, m/s.
+    head_wind: f64,
+    /// Mass, kg.
+    mass: f64,
+    /// Pitch inertia, kg m².
+    iyy: f64,
+    /// Wing area, m².
+    wing_area: f64,
+    /// Chord, m.
+    chord: f64,
+    /// The wing's ground-effect reference point (x, z), m.
+    ge_ref: (f64, f64),
+    /// The hull's keel corners (x, z), m.
+    keel_corners: [(f64, f64); 4],
+    aero: AnalyticAero,
+    propulsion: Propulsion,
+    actuators: Actuators,
+}
+
+impl FlightConstants {
+    /// The constants of `model`, or `None` when the kernel does not cover it (table
+    /// aerodynamics, or no air).
+    pub fn new(model: &Model) -> Option<Self> {
+        let craft = &*model.craft;
+        let AeroModel::Analytic(aero) = &craft.aero else {
+            return None;
+        };
+        let env = &model.env;
+        if !(env.air_density > 0.0) {
+            return None;
+        }
+        Some(FlightConstants {
+            g: env.gravity,
+            half_rho: 0.5 * env.air_density,
+            rho: env.air_density,
+            head_wind: env.head_wind,
+            mass: craft.mass(),
+            iyy: craft.iyy(),
+            wing_area: craft.wing_area(),
+            chord: craft.chord(),
+            ge_ref: craft.ge_ref,
+            keel_corners: craft.keel_corners,
+            aero: aero.clone(),
+            propulsion: craft.propulsion,
+            actuators: craft.actuators,
+        })
+    }
+
+    /// Height of the lowest keel corner above the calm water, m, at CG height `h` and pitch
+    /// (sinθ, cosθ) (as [`crate::hydro::hull::lowest_point_height`]).
+    #[inline(always)]
+    fn lowest_point(&self, h: F4, st: F4, ct: F4) -> F4 {
+        let mut low = F4::splat(f64::INFINITY);
+        for &(x, z) in &self.keel_corners {
+            low = low.min(h + st * x - ct * z);
+        }
+        low
+    }
+
+    /// Whether the scalar state `s` starts clear of the water by [`CLEARANCE_MARGIN`] (the
+    /// engine's test of which craft to give the kernel).
+    #[inline]
+    pub fn starts_clear(&self, s: &StateVector) -> bool {
+        let (st, ct) = s[THETA].sin_cos();
+        crate::hydro::hull::lowest_point_height(&self.keel_corners, s[H], st, ct) >= CLEARANCE_MARGIN
+    }
+}
+
+/// [`Separation::weight`] over lanes: σ = n/(1 + n), n = c(E + 1/E) + c², E = e^(M|α|); 1 where
+/// n overflows.
+#[inline(always)]
+fn separation(sep: &Separation, alpha: F4) -> F4 {
+    let e = exp(alpha.abs() * sep.sharpness);
+    let n = (e + 1.0 / e) * sep.c + sep.c * sep.c;
+    n.is_finite().select(n / (n + 1.0), F4::splat(1.0))
+}
+
+/// Flat-plate lift and drag from (sin α, cos α): (2 sign(s) s² c, 2 s²)
+/// ([`crate::aero::stall::flat_plate_sc`]).
+#[inline(always)]
+fn flat_plate(s: F4, c: F4) -> (F4, F4) {
+    let s2 = s * s;
+    (s.signum() * 2.0 * s2 * c, s2 * 2.0)
+}
+
+/// 1/(c₀ + c₁x + c₂x²) ([`crate::aero::ground_effect::inverse_quadratic`]).
+#[inline(always)]
+fn inverse_quadratic(c: [f64; 3], x: F4) -> F4 {
+    1.0 / ((x * c[2] + c[1]) * x + c[0])
+}
+
+/// Thrust, N, at throttle setting `throttle` and forward airspeed `v` ([`Propulsion::thrust_at_power`]
+/// at power factor 1 and ρ > 0), with the Newton iteration of the actuator disk run on each lane
+/// until that lane's own stopping test holds, as the scalar loop does.
+#[inline(always)]
+fn thrust(p: &Propulsion, rho: f64, throttle: F4, v: F4) -> F4 {
+    let pw = throttle.clamp(0.0, 1.0) * p.power;
+    let v = v.max(F4::splat(0.0));
+    match p.law {
+        ThrustLaw::Paper { speed_constant } => pw / (v + speed_constant),
+        ThrustLaw::ActuatorDisk { disk_area } => {
+            let k = 2.0 * rho * disk_area;
+            let zero = F4::splat(0.0);
+            if !(k > 0.0) {
+                return zero;
+            }
+            let pk = pw / k;
+            let v2 = v * v;
+            let low_bound = v.gt(zero) & pk.lt(v2 * v);
+            let mut w = low_bound.select(pk / v2, cbrt(pk));
+            let mut active = M4::splat(true);
+            for _ in 0..crate::propulsion::MOMENTUM_NEWTON_STEPS {
+                let s = v + w;
+                let f = w * k * s * s - pw;
+                let df = s * k * (s + w * 2.0);
+                let step = f / df;
+                w = active.select(w - step, w);
+                active = active & !step.abs().le(w * 1e-12);
+                if !active.any() {
+                    break;
+                }
+            }
+            pw.gt(zero).select(pw / (v + w), zero)
+        }
+    }
+}
+
+/// ẏ of the lanes `s` under commands `c` in free flight (the scalar path's derivative with every
+/// water force zero), and which lanes have the hull clear of the water by [`CLEARANCE_MARGIN`]
+/// at `s`.
+#[inline(always)]
+fn derivative(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; CONTROL_DIM]) -> ([F4; STATE_DIM], M4) {
+    let a = &k.aero;
+    let ge = &a.ground_effect;
+    let (st, ct) = sin_cos(s[THETA]);
+    let clear = k.lowest_point(s[H], st, ct).ge(F4::splat(CLEARANCE_MARGIN));
+    // The wing's height (Craft::wing_height_sc) and the air-relative velocity in calm air with a
+    // head wind (weather::air_relative_velocity with the air at rest: v_h = −W, v_up = 0).
+    let wing_height = s[H] + st * k.ge_ref.0 - ct * k.ge_ref.1;
+    let vh = 0.0 - k.head_wind;
+    let ua = s[U] - (ct * vh + st * 0.0);
+    let wa = s[W] - (st * vh - ct * 0.0);
+    let airspeed = (ua * ua + wa * wa).sqrt();
+    let alpha = atan2(wa, ua);
+    let zero = F4::splat(0.0);
+    let flying = airspeed.gt(zero);
+    let (sa, ca) = (wa / airspeed, ua / airspeed);
+
+    // AnalyticAero::breakdown_sc.
+    let sin_chord = sa * a.incidence_sin_cos.1 + ca * a.incidence_sin_cos.0;
+    let h_c = wing_height * a.inv_chord + sin_chord * ge.chord_point;
+    let h_pos = h_c.max(zero);
+    let phi = 1.0 - inverse_quadratic(ge.induced, h_pos);
+    let k_lift = 1.0 + inverse_quadratic(ge.lift, h_pos);
+    let slope = k_lift * a.wing_slope_free;
+    let alpha_w = alpha + a.alpha_w_offset;
+    let cl_attached = slope * alpha_w;
+    let sep = separation(&a.wing_separation, alpha_w);
+    let (so, co) = a.wing_offset_sin_cos;
+    let (plate_cl, plate_cd) = flat_plate(sa * co + ca * so, ca * co - sa * so);
+    let wing_cl = (1.0 - sep) * cl_attached + sep * plate_cl;
+    let wing_cd = (((1.0 - sep) * phi * cl_attached * cl_attached) * a.wing_induced + a.cd0) + sep * plate_cd;
+    let downwash = phi * a.downwash_gain * wing_cl;
+    let inv_v = 1.0 / airspeed.max(F4::splat(MIN_RATE_AIRSPEED));
+    let alpha_t = (((alpha + a.tail_incidence) - downwash) + s[ELEVATOR] * a.elevator_effectiveness)
+        + atan(s[Q] * -a.tail_x * inv_v);
+    let tail_attached = alpha_t * a.tail_slope;
+    let sep_t = separation(&a.tail_separation, alpha_t);
+    let (sin_t, cos_t) = sin_cos(alpha_t);
+    let (plate_cl_t, plate_cd_t) = flat_plate(sin_t, cos_t);
+    let tail_cl = (1.0 - sep_t) * tail_attached + sep_t * plate_cl_t;
+    let tail_cd = (1.0 - sep_t) * tail_attached * tail_attached * a.tail_induced + sep_t * plate_cd_t;
+    let (wx, wz) = (wing_cl * sa - wing_cd * ca, -wing_cl * ca - wing_cd * sa);
+    let (tx, tz) = (tail_cl * sa - tail_cd * ca, -tail_cl * ca - tail_cd * sa);
+    let q_hat = s[Q] * (0.5 * a.chord) * inv_v;
+    let r = h_pos / ge.pitch_half_height;
+    let pitch_increment = -(wing_cl * ge.pitch[1] + ge.pitch[0]) / (r * r + 1.0);
+    let cm = (((pitch_increment + a.cm0) + (wx * a.ac_z - wz * a.ac_x) * a.inv_chord)
+        + (tx * a.tail_z - tz * a.tail_x) * a.tail_ratio * a.inv_chord)
+        + q_hat * a.cmq_wing;
+    let cl = tail_cl * a.tail_ratio + wing_cl;
+    let cd = tail_cd * a.tail_ratio + wing_cd;
+
+    // Model::forces_sc: the aerodynamic force where there is airspeed, the thrust, no water.
+    let qs = airspeed * k.half_rho * airspeed * k.wing_area;
+    let (c_a, c_n) = (cl * sa - cd * ca, -cl * ca - cd * sa);
+    let aero_fx = flying.select(qs * c_a, zero);
+    let aero_fz = flying.select(qs * c_n, zero);
+    let aero_m = flying.select(qs * k.chord * cm, zero);
+    let t = thrust(&k.propulsion, k.rho, s[THROTTLE], ua);
+    let (ts, tc) = k.propulsion.thrust_angle_sin_cos;
+    let thrust_fx = t * tc;
+    let thrust_fz = -t * ts;
+    let thrust_m = thrust_fx * k.propulsion.thrust_z;
+    // ForceBreakdown::total: aero + (the zero water forces) + thrust.
+    let fx = (aero_fx + 0.0) + thrust_fx;
+    let fz = (aero_fz + 0.0) + thrust_fz;
+    let m = (aero_m + 0.0) + thrust_m;
+
+    // Model::rates.
+    let act = &k.actuators;
+    let (u, w, q) = (s[U], s[W], s[Q]);
+    let mut d = [zero; STATE_DIM];
+    d[X] = u * ct + w * st;
+    d[H] = u * st - w * ct;
+    d[U] = (fx / k.mass - q * w) - st * k.g;
+    d[W] = (fz / k.mass + q * u) + ct * k.g;
+    d[THETA] = q;
+    d[Q] = m / k.iyy;
+    d[THROTTLE] = ((c[0].clamp(0.0, 1.0) - s[THROTTLE]) / act.throttle_time_constant)
+        .clamp(-act.throttle_rate, act.throttle_rate);
+    d[ELEVATOR] = ((c[1].clamp(act.elevator_min, act.elevator_max) - s[ELEVATOR]) / act.elevator_time_constant)
+        .clamp(-act.elevator_rate, act.elevator_rate);
+    (d, clear)
+}
+
+/// `y + k·h` over every state entry.
+#[inline(always)]
+fn axpy(y: &[F4; STATE_DIM], k: &[F4; STATE_DIM], h: f64) -> [F4; STATE_DIM] {
+    std::array::from_fn(|i| y[i] + k[i] * h)
+}
+
+/// One control step of `substeps` RK4 steps of `dt` s from the lanes `s` under the commands `c`
+/// held over it ([`crate::integrator::rk4_step`]'s arithmetic). Returns the lanes' new states and
+/// which lanes are good: the hull clear by [`CLEARANCE_MARGIN`] at every stage state and every
+/// entry of the result finite. Lanes that are not good must be recomputed by the scalar path.
+#[inline(always)]
+pub fn step_lanes(
+    k: &FlightConstants,
+    s: &[F4; STATE_DIM],
+    c: &[F4; CONTROL_DIM],
+    dt: f64,
+    substeps: usize,
+) -> ([F4; STATE_DIM], M4) {
+    let mut y = *s;
+    let mut good = M4::splat(true);
+    for _ in 0..substeps {
+        let (k1, c1) = derivative(k, &y, c);
+        let (k2, c2) = derivative(k, &axpy(&y, &k1, 0.5 * dt), c);
+        let (k3, c3) = derivative(k, &axpy(&y, &k2, 0.5 * dt), c);
+        let (k4, c4) = derivative(k, &axpy(&y, &k3, dt), c);
+        good = good & c1 & c2 & c3 & c4;
+        let h = dt / 6.0;
+        y = std::array::from_fn(|i| y[i] + (((k1[i] + k2[i] * 2.0) + k3[i] * 2.0) + k4[i]) * h);
+        if !good.any() {
+            break;
+        }
+    }
+    for v in &y {
+        good = good & v.is_finite();
+    }
+    (y, good)
+}
+
+/// The lanes of one kernel call: states and commands in structure-of-arrays form.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LaneBlock {
+    /// `state[j].0[l]`: entry j of lane l's state.
+    pub state: [F4; STATE_DIM],
+    /// `controls[0]`: throttle commands; `controls[1]`: elevator commands, rad.
+    pub controls: [F4; CONTROL_DIM],
+}
+
+impl LaneBlock {
+    /// Lanes from [`LANES`] states and commands.
+    pub fn gather(states: [&StateVector; LANES], controls: [(f64, f64); LANES]) -> Self {
+        LaneBlock {
+            state: std::array::from_fn(|j| F4(std::array::from_fn(|l| states[l][j]))),
+            controls: [
+                F4(std::array::from_fn(|l| controls[l].0)),
+                F4(std::array::from_fn(|l| controls[l].1)),
+            ],
+        }
+    }
+
+    /// Lane `l`'s state.
+    pub fn lane(&self, l: usize) -> StateVector {
+        StateVector::from_fn(|j, _| self.state[j].0[l])
+    }
+}
+
+const _: () = assert!(LANES == 4 && CONTROL_DIM == 2);
