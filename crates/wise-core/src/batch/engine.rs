@@ -8,6 +8,7 @@ use super::StartDistribution;
 use crate::dynamics::{ForceBreakdown, Model};
 use crate::error::{Result, WiseError};
 use crate::integrator::rk4_step;
+use crate::kernel::{FlightKernel, Isa, LaneBlock, LANES};
 use crate::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
 use crate::variation::{RandomizeConfig, Variation};
 use crate::weather::{air_relative_velocity, Weather, WeatherConfig};
@@ -25,6 +26,13 @@ const CHUNK: usize = 32;
 /// The smallest work item for `n` craft on `threads` threads.
 fn min_len(n: usize, threads: usize) -> usize {
     (n / (4 * threads.max(1))).clamp(1, CHUNK)
+}
+
+/// Craft per block of a staged step ([`BatchEngine::for_each_craft_staged`]) for `n` craft on
+/// `threads` threads: as [`min_len`], but at least one kernel group. Where the blocks fall
+/// changes no result (a craft's step depends on its own state only).
+fn block_len(n: usize, threads: usize) -> usize {
+    (n / (4 * threads.max(1))).clamp(LANES, CHUNK)
 }
 /// Largest batch, craft.
 pub const MAX_CRAFT: usize = 1 << 22;
@@ -182,6 +190,124 @@ type Parts<'a, T, I> = (
     ),
 );
 
+/// What the parallel iteration over blocks yields: block number, ((((states, fault flags),
+/// streams), weather), variations), (extras, inputs).
+type BlockParts<'a, T, I> = (
+    usize,
+    (
+        (
+            (
+                ((&'a mut [StateVector], &'a mut [bool]), &'a mut [ChaCha8Rng]),
+                &'a mut [Weather],
+            ),
+            &'a mut [Variation],
+        ),
+        (&'a mut [T], &'a [I]),
+    ),
+);
+
+/// A block of consecutive craft of the engine, lent to the work of a staged step.
+struct Block<'a> {
+    /// Index of its first craft in the batch.
+    first: usize,
+    states: &'a mut [StateVector],
+    faulted: &'a mut [bool],
+    rngs: &'a mut [ChaCha8Rng],
+    weather: &'a mut [Weather],
+    variations: &'a mut [Variation],
+    weather_config: Option<&'a WeatherConfig>,
+    randomize: Option<&'a RandomizeConfig>,
+}
+
+impl Block<'_> {
+    fn len(&self) -> usize {
+        self.states.len()
+    }
+
+    /// Its craft `k`.
+    fn craft(&mut self, k: usize) -> CraftMut<'_> {
+        CraftMut {
+            index: self.first + k,
+            state: &mut self.states[k],
+            faulted: &mut self.faulted[k],
+            rng: &mut self.rngs[k],
+            weather: &mut self.weather[k],
+            weather_config: self.weather_config,
+            variation: &mut self.variations[k],
+            randomize: self.randomize,
+        }
+    }
+}
+
+/// How the engine advances craft by one control step: the model, the step, and the flight
+/// kernel when it is on.
+struct Stepper<'a> {
+    model: &'a Model,
+    kernel: Option<&'a FlightKernel>,
+    dt: f64,
+    substeps: usize,
+}
+
+impl Stepper<'_> {
+    /// Whether craft `k` of `b` goes to the kernel: it is on and covers the model, and the craft
+    /// is not held, in calm weather, the file's craft, and starts clear of the water
+    /// ([`crate::kernel::FlightConstants::starts_clear`]). Its own state decides, nothing else.
+    fn flies(&self, b: &Block<'_>, k: usize) -> bool {
+        self.kernel.is_some_and(|kernel| {
+            !b.faulted[k]
+                && b.weather[k].is_calm()
+                && b.variations[k].is_nominal()
+                && kernel.constants().starts_clear(&b.states[k])
+        })
+    }
+
+    /// Advance every craft `k` of `b` with `controls[k]` given: those that fly four at a time
+    /// through the kernel (the last group padded with copies of its first lane, whose results
+    /// are dropped), the others, and any lane the kernel refuses, by [`CraftMut::advance`].
+    fn advance(&self, b: &mut Block<'_>, controls: &[Option<Controls>]) {
+        let mut group = [0usize; LANES];
+        let mut used = 0;
+        for (k, c) in controls.iter().enumerate() {
+            let Some(c) = c else { continue };
+            if self.flies(b, k) {
+                group[used] = k;
+                used += 1;
+                if used == LANES {
+                    self.advance_group(b, &group, used, controls);
+                    used = 0;
+                }
+            } else {
+                b.craft(k).advance(self.model, c, self.dt, self.substeps);
+            }
+        }
+        if used > 0 {
+            self.advance_group(b, &group, used, controls);
+        }
+    }
+
+    /// The kernel's step of the craft `group[..used]` of `b`; a lane it refuses (the hull
+    /// reached the water, or a non-finite result) is done again by the scalar path from its
+    /// start state, which the kernel left untouched.
+    fn advance_group(&self, b: &mut Block<'_>, group: &[usize; LANES], used: usize, controls: &[Option<Controls>]) {
+        let kernel = self.kernel.expect("only called with a kernel");
+        let craft = |l: usize| group[if l < used { l } else { 0 }];
+        let command = |l: usize| controls[craft(l)].expect("a craft with commands");
+        let lanes = LaneBlock::gather(
+            std::array::from_fn(|l| &b.states[craft(l)]),
+            std::array::from_fn(|l| (command(l).throttle, command(l).elevator)),
+        );
+        let (y, good) = kernel.step(&lanes, self.dt, self.substeps);
+        for l in 0..used {
+            let k = group[l];
+            if good[l] {
+                b.states[k] = StateVector::from_fn(|j, _| y[j].0[l]);
+            } else {
+                b.craft(k).advance(self.model, &command(l), self.dt, self.substeps);
+            }
+        }
+    }
+}
+
 /// One craft's part of the engine, lent to per-craft work.
 #[derive(Debug)]
 pub struct CraftMut<'a> {
@@ -277,6 +403,10 @@ pub struct BatchEngine {
     pool: rayon::ThreadPool,
     /// Batches smaller than this run on the calling thread ([`SERIAL_BELOW`] by default).
     serial_below: usize,
+    /// The flight kernel of the model (`None`: the model is not one it covers).
+    kernel: Option<FlightKernel>,
+    /// Whether steps use the kernel where it applies (default true).
+    use_kernel: bool,
 }
 
 impl std::fmt::Debug for BatchEngine {
@@ -284,6 +414,7 @@ impl std::fmt::Debug for BatchEngine {
         f.debug_struct("BatchEngine")
             .field("config", &self.config)
             .field("threads", &self.pool.current_num_threads())
+            .field("kernel", &self.kernel_isa())
             .finish()
     }
 }
@@ -347,6 +478,8 @@ impl BatchEngine {
             variations: vec![Variation::NOMINAL; n],
             randomize: None,
             start: StartDistribution::default(),
+            kernel: FlightKernel::new(&model),
+            use_kernel: true,
             model,
             config,
             pool,
@@ -389,6 +522,25 @@ impl BatchEngine {
     /// See [`BatchEngine::set_serial_below`].
     pub fn serial_below(&self) -> usize {
         self.serial_below
+    }
+
+    /// Whether steps and rollouts run the craft in free flight over calm water four at a time
+    /// through the SIMD flight kernel ([`crate::kernel`]; default true) or every craft through
+    /// the scalar path (the reference). The two agree to about 1e-15 relative per step
+    /// (`tests/kernel_step.rs`); either way a craft's trajectory depends only on its own state,
+    /// seed and actions. A switch for benchmarks and tests that compare the two.
+    pub fn set_kernel(&mut self, enabled: bool) {
+        self.use_kernel = enabled;
+    }
+
+    /// The instruction set the flight kernel runs on, `None` when steps use the scalar path only
+    /// (switched off by [`BatchEngine::set_kernel`], or a model the kernel does not cover).
+    pub fn kernel_isa(&self) -> Option<Isa> {
+        self.active_kernel().map(FlightKernel::isa)
+    }
+
+    fn active_kernel(&self) -> Option<&FlightKernel> {
+        self.kernel.as_ref().filter(|_| self.use_kernel)
     }
 
     /// Run `work` inside the engine's pool (its parallel iterators use the pool's threads).
@@ -575,9 +727,71 @@ impl BatchEngine {
     {
         let n = self.len();
         assert!(extra.len() == n && inputs.len() == n, "one entry per craft");
+        self.atomic(extra, interrupt, |e, start, end, x| {
+            e.for_range(start, end, x, &inputs[start..end], &work)
+        })
+    }
+
+    /// One control step of every craft in three stages, as one all-or-nothing step that can be
+    /// interrupted (as [`BatchEngine::for_each_craft_atomic`]). Per block of craft: `prepare`
+    /// each craft (with its entry of `extra` and of `inputs`), which gives the commands to hold
+    /// over its step or `None` for no step (a craft reset instead); then the engine advances the
+    /// craft with commands, those in free flight over calm water four at a time through the
+    /// flight kernel and the rest one by one through the scalar path ([`CraftMut::advance`]);
+    /// then `finish` each craft that was advanced. Which path a craft takes depends on its own
+    /// state only, so the results do not depend on the threads, the batch or the blocks.
+    pub fn for_each_craft_staged<T, I, P, F>(
+        &mut self,
+        extra: &mut [T],
+        inputs: &[I],
+        prepare: P,
+        finish: F,
+        interrupt: Option<Interrupt<'_>>,
+    ) -> Result<()>
+    where
+        T: Send + Clone,
+        I: Sync,
+        P: Fn(CraftMut<'_>, &mut T, &I) -> Option<Controls> + Sync + Send,
+        F: Fn(CraftMut<'_>, &mut T, &I) + Sync + Send,
+    {
+        let n = self.len();
+        assert!(extra.len() == n && inputs.len() == n, "one entry per craft");
+        let work = |b: &mut Block<'_>, stepper: &Stepper<'_>, extra: &mut [T], inputs: &[I]| {
+            let len = b.len();
+            let mut controls = [None; CHUNK];
+            for k in 0..len {
+                controls[k] = prepare(b.craft(k), &mut extra[k], &inputs[k]);
+            }
+            stepper.advance(b, &controls[..len]);
+            for k in 0..len {
+                if controls[k].is_some() {
+                    finish(b.craft(k), &mut extra[k], &inputs[k]);
+                }
+            }
+        };
+        self.atomic(extra, interrupt, |e, start, end, x| {
+            e.for_blocks(start, end, x, &inputs[start..end], &work)
+        })
+    }
+
+    /// Run `run(self, start, end, extra[start..end])` over the whole batch: at once when no
+    /// `interrupt` is given or the batch fits in one block of about [`WORK_PER_BLOCK`] physics
+    /// steps, else block by block, asking `interrupt` between blocks; when it answers `true`,
+    /// every craft and `extra` are put back as they were and the call returns
+    /// [`WiseError::Interrupted`].
+    fn atomic<T>(
+        &mut self,
+        extra: &mut [T],
+        interrupt: Option<Interrupt<'_>>,
+        mut run: impl FnMut(&mut Self, usize, usize, &mut [T]),
+    ) -> Result<()>
+    where
+        T: Clone,
+    {
+        let n = self.len();
         let per = self.craft_per_block();
         let Some(interrupt) = interrupt.filter(|_| n > per) else {
-            self.for_range(0, n, extra, inputs, &work);
+            run(self, 0, n, extra);
             return Ok(());
         };
         let backup = (
@@ -599,9 +813,73 @@ impl BatchEngine {
                 return Err(WiseError::Interrupted);
             }
             let end = (start + per).min(n);
-            self.for_range(start, end, &mut extra[start..end], &inputs[start..end], &work);
+            run(self, start, end, &mut extra[start..end]);
         }
         Ok(())
+    }
+
+    /// Run `work` on the craft `start..end` in blocks of consecutive craft ([`block_len`]), in
+    /// parallel on the engine's pool (serially below [`BatchEngine::serial_below`] craft), with
+    /// the blocks' entries of `extra` and `inputs` (`extra` and `inputs` are the range's).
+    fn for_blocks<T, I, W>(&mut self, start: usize, end: usize, extra: &mut [T], inputs: &[I], work: &W)
+    where
+        T: Send,
+        I: Sync,
+        W: Fn(&mut Block<'_>, &Stepper<'_>, &mut [T], &[I]) + Sync + Send,
+    {
+        let n = end - start;
+        let threads = self.pool.current_num_threads();
+        let serial = n < self.serial_below;
+        let len = if serial { CHUNK } else { block_len(n, threads) };
+        let stepper = Stepper {
+            model: &self.model,
+            kernel: self.kernel.as_ref().filter(|_| self.use_kernel),
+            dt: self.config.dt,
+            substeps: self.config.substeps,
+        };
+        let weather_config = self.weather_config.as_ref();
+        let randomize = self.randomize.as_ref();
+        let states = &mut self.states[start..end];
+        let faulted = &mut self.faulted[start..end];
+        let rngs = &mut self.rngs[start..end];
+        let weather = &mut self.weather[start..end];
+        let variations = &mut self.variations[start..end];
+        let one = |(i, (((((states, faulted), rngs), weather), variations), (extra, inputs))): BlockParts<'_, T, I>| {
+            let mut block = Block {
+                first: start + i * len,
+                states,
+                faulted,
+                rngs,
+                weather,
+                variations,
+                weather_config,
+                randomize,
+            };
+            work(&mut block, &stepper, extra, inputs)
+        };
+        if serial {
+            states
+                .chunks_mut(len)
+                .zip(faulted.chunks_mut(len))
+                .zip(rngs.chunks_mut(len))
+                .zip(weather.chunks_mut(len))
+                .zip(variations.chunks_mut(len))
+                .zip(extra.chunks_mut(len).zip(inputs.chunks(len)))
+                .enumerate()
+                .for_each(one);
+        } else {
+            self.pool.install(|| {
+                states
+                    .par_chunks_mut(len)
+                    .zip(faulted.par_chunks_mut(len))
+                    .zip(rngs.par_chunks_mut(len))
+                    .zip(weather.par_chunks_mut(len))
+                    .zip(variations.par_chunks_mut(len))
+                    .zip(extra.par_chunks_mut(len).zip(inputs.par_chunks(len)))
+                    .enumerate()
+                    .for_each(one);
+            });
+        }
     }
 
     fn for_range<T, I, F>(&mut self, start: usize, end: usize, extra: &mut [T], inputs: &[I], work: &F)
@@ -666,14 +944,8 @@ impl BatchEngine {
     /// [`BatchEngine::step`], asking `interrupt` between blocks (all or nothing).
     pub fn step_interruptible(&mut self, controls: &[Controls], interrupt: Option<Interrupt<'_>>) -> Result<()> {
         check_controls(controls, self.len())?;
-        let (model, dt, sub) = (self.model.clone(), self.config.dt, self.config.substeps);
         let mut none = vec![(); self.len()];
-        self.for_each_craft_atomic(
-            &mut none,
-            controls,
-            |mut c, _, u| c.advance(&model, u, dt, sub),
-            interrupt,
-        )
+        self.for_each_craft_staged(&mut none, controls, |_, _, u| Some(*u), |_, _, _| {}, interrupt)
     }
 
     /// An open-loop rollout from the current states: `controls` holds `steps × num_craft`
@@ -726,7 +998,6 @@ impl BatchEngine {
         let per_chunk = (WORK_PER_BLOCK / (n * self.config.substeps)).max(1).min(steps.max(1));
         // Craft-major scratch for one chunk: craft i's states at steps k0+1 ..= k0+len.
         let mut scratch = vec![[0.0; STATE_DIM]; n * per_chunk];
-        let (model, dt, sub) = (self.model.clone(), self.config.dt, self.config.substeps);
         let mut k0 = 0;
         while k0 < steps {
             if k0 > 0 {
@@ -739,12 +1010,23 @@ impl BatchEngine {
             let len = per_chunk.min(steps - k0);
             let mut rows: Vec<&mut [[f64; STATE_DIM]]> = scratch.chunks_mut(per_chunk).collect();
             let idx: Vec<usize> = (0..n).collect();
-            self.for_each_craft(&mut rows, &idx, |mut c, hist, &i| {
-                for (k, row) in hist.iter_mut().take(len).enumerate() {
-                    c.advance(&model, &controls[(k0 + k) * n + i], dt, sub);
-                    row.copy_from_slice(c.state.as_slice());
-                }
-            });
+            // Each block of craft runs the chunk's steps together (the kernel needs the block's
+            // flying craft side by side at each step).
+            let work =
+                |b: &mut Block<'_>, stepper: &Stepper<'_>, hist: &mut [&mut [[f64; STATE_DIM]]], idx: &[usize]| {
+                    let m = b.len();
+                    for k in 0..len {
+                        let mut c = [None; CHUNK];
+                        for j in 0..m {
+                            c[j] = Some(controls[(k0 + k) * n + idx[j]]);
+                        }
+                        stepper.advance(b, &c[..m]);
+                        for j in 0..m {
+                            hist[j][k].copy_from_slice(b.states[j].as_slice());
+                        }
+                    }
+                };
+            self.for_blocks(0, n, &mut rows, &idx, &work);
             for k in 0..len {
                 let step_rows = &mut out[(k0 + k + 1) * n * STATE_DIM..(k0 + k + 2) * n * STATE_DIM];
                 for (i, dst) in step_rows.chunks_exact_mut(STATE_DIM).enumerate() {

@@ -257,6 +257,12 @@ impl TaskBatch {
         self.engine.set_serial_below(craft);
     }
 
+    /// Whether steps run the flying craft through the SIMD flight kernel (default) or every
+    /// craft through the scalar path: see [`BatchEngine::set_kernel`].
+    pub fn set_kernel(&mut self, enabled: bool) {
+        self.engine.set_kernel(enabled);
+    }
+
     /// The model.
     pub fn model(&self) -> &Model {
         self.engine.model()
@@ -373,18 +379,22 @@ impl TaskBatch {
         let model = self.engine.model().clone();
         let (cfg, start, fallback, sensing) = (&self.cfg, &self.start, &self.fallback, &self.sensing);
         let (dt, sub, mode) = (self.engine.config().dt, self.engine.config().substeps, self.autoreset);
+        let control_dt = dt * sub as f64;
         let limit = cfg.time_limit_s;
-        let work = |mut craft: CraftMut<'_>, tc: &mut TaskCraft, a: &[f64; 2]| {
+        // Before the physics: a pending reset (then no step), else the action's commands.
+        let prepare = |craft: CraftMut<'_>, tc: &mut TaskCraft, a: &[f64; 2]| {
             if mode == AutoReset::NextStep && tc.pending_reset {
                 restart(craft, tc, &model, (cfg, start, sensing), fallback);
-                return;
+                return None;
             }
-            let c = action_to_controls(&model, *a);
-            craft.advance(&model, &c, dt, sub);
+            Some(action_to_controls(&model, *a))
+        };
+        // After the engine advanced the craft: the episode's step, the observation, the autoreset.
+        let finish = |mut craft: CraftMut<'_>, tc: &mut TaskCraft, a: &[f64; 2]| {
             let ep = &mut tc.episode;
             let local = craft.weather.local(0.0);
             let (terms, terminated, truncated, reason) =
-                ep.step_in(&model, cfg, craft.state, &local, *a, dt * sub as f64, *craft.faulted);
+                ep.step_in(&model, cfg, craft.state, &local, *a, control_dt, *craft.faulted);
             let done = terminated || truncated;
             let tf = (ep.t / limit).min(1.0);
             let obs = observation(
@@ -444,7 +454,7 @@ impl TaskBatch {
             }
         };
         self.engine
-            .for_each_craft_atomic(&mut self.crafts, actions, work, interrupt)
+            .for_each_craft_staged(&mut self.crafts, actions, prepare, finish, interrupt)
     }
 
     /// The physics, random streams and episodes of the craft `craft` (all if `None`).

@@ -1,0 +1,187 @@
+//! Whole episode batches with the flight kernel against the scalar path: the ground-effect task
+//! and the take-off from airborne starts (the climb and the band), through `TaskBatch` with
+//! NEXT_STEP autoresets, on the same open-loop actions. With the kernel the outputs agree with the
+//! scalar path's to [`TOL`], and they stay bit for bit the same across 1, 2 and 3 threads and
+//! batch sizes (a craft's trajectory depends only on its seed, its index and its actions).
+
+mod common;
+
+use wise_core::batch::BatchConfig;
+use wise_core::kernel::Isa;
+use wise_core::task::{AutoReset, CraftOutput, TaskBatch, TaskConfig};
+use wise_core::HydroMethod;
+
+/// Largest difference between the kernel's and the scalar path's observations and rewards over
+/// whole episodes, relative to max(1, |scalar|). One step differs by about 1e-15
+/// (tests/kernel_step.rs); over an episode of a stable craft the differences grow no faster than
+/// the flight's own sensitivity to its initial state, and 1e-9 bounds them with room while any
+/// flip of a termination test would show as an O(1) difference.
+const TOL: f64 = 1e-9;
+
+const STEPS: usize = 240;
+
+/// A smooth open-loop action of craft `i` at step `k`: throttle near cruise, elevator sweeping
+/// about trim, different for every craft, the same for every run.
+fn action(i: usize, k: usize) -> [f64; 2] {
+    let (t, p) = (k as f64 * 0.05, i as f64 * 0.7);
+    [
+        0.35 + 0.3 * (0.9 * t + p).sin(),
+        -0.05 + 0.12 * (1.7 * t + 0.3 * p).sin(),
+    ]
+}
+
+/// The task `name`; the take-off starts airborne in every episode, so that its craft fly.
+fn task(name: &str) -> TaskConfig {
+    let mut cfg = TaskConfig::load(name).unwrap();
+    if name.starts_with("takeoff") {
+        cfg.start.airborne = Some(wise_core::task::config::AirborneStart {
+            fraction: 0.8,
+            speed_range_ms: [34.0, 40.0],
+            height_offset_m: 0.3,
+        });
+    }
+    cfg
+}
+
+fn batch(cfg: &TaskConfig, n: usize, threads: usize, kernel: bool) -> TaskBatch {
+    let mut b = TaskBatch::new(
+        common::model(HydroMethod::Planing),
+        cfg.clone(),
+        BatchConfig {
+            num_craft: n,
+            num_threads: Some(threads),
+            seed: 21,
+            ..BatchConfig::default()
+        },
+        AutoReset::NextStep,
+    )
+    .unwrap();
+    b.set_kernel(kernel);
+    b.reset(None, None).unwrap();
+    b
+}
+
+/// Every output of every step, craft-major within a step.
+fn run(cfg: &TaskConfig, n: usize, threads: usize, kernel: bool) -> Vec<CraftOutput> {
+    let mut b = batch(cfg, n, threads, kernel);
+    assert_eq!(b.engine().kernel_isa().is_some(), kernel);
+    let mut out = Vec::with_capacity(STEPS * n);
+    for k in 0..STEPS {
+        let actions: Vec<[f64; 2]> = (0..n).map(|i| action(i, k)).collect();
+        b.step(&actions).unwrap();
+        out.extend(b.outputs().copied());
+    }
+    out
+}
+
+fn bits(outs: &[CraftOutput]) -> Vec<u64> {
+    outs.iter()
+        .flat_map(|o| {
+            o.obs
+                .iter()
+                .chain(std::iter::once(&o.reward))
+                .chain(o.terms.iter())
+                .map(|v| v.to_bits())
+                .chain([o.terminated as u64, o.truncated as u64, o.reason as u64, o.reset as u64])
+                .collect::<Vec<_>>()
+        })
+        .collect()
+}
+
+/// (largest relative difference, share of outputs not bit-identical).
+fn compare(kernel: &[CraftOutput], scalar: &[CraftOutput]) -> (f64, f64) {
+    let mut worst: f64 = 0.0;
+    let mut differ = 0;
+    for (a, b) in kernel.iter().zip(scalar) {
+        assert_eq!(
+            (a.terminated, a.truncated, a.reason, a.reset),
+            (b.terminated, b.truncated, b.reason, b.reset),
+            "the episodes end alike"
+        );
+        let mut same = true;
+        for (x, y) in a.obs.iter().chain([&a.reward]).zip(b.obs.iter().chain([&b.reward])) {
+            let e = (x - y).abs() / y.abs().max(1.0);
+            worst = worst.max(e);
+            same &= x.to_bits() == y.to_bits();
+        }
+        differ += !same as usize;
+    }
+    (worst, differ as f64 / kernel.len() as f64)
+}
+
+fn kernel_and_scalar_agree(name: &str) {
+    let cfg = task(name);
+    let n = 48;
+    let kernel = run(&cfg, n, 2, true);
+    let scalar = run(&cfg, n, 2, false);
+    let (worst, differ) = compare(&kernel, &scalar);
+    let ends = kernel.iter().filter(|o| o.terminated || o.truncated).count();
+    println!(
+        "{name}: {} craft-steps, {ends} episode ends, largest relative difference {worst:e}, \
+         {:.1} % of the outputs not bit-identical",
+        kernel.len(),
+        100.0 * differ
+    );
+    assert!(worst <= TOL, "{name}: {worst:e}");
+    // The kernel did run: its transcendental functions leave ulp-level traces.
+    assert!(differ > 0.05, "{name}: the kernel path left no trace ({differ})");
+}
+
+#[test]
+fn ground_effect_episodes_agree_with_the_scalar_path() {
+    kernel_and_scalar_agree("ground_effect");
+}
+
+#[test]
+fn airborne_takeoff_episodes_agree_with_the_scalar_path() {
+    kernel_and_scalar_agree("takeoff_v1");
+}
+
+#[test]
+fn with_the_kernel_episodes_do_not_depend_on_threads_or_batch_size() {
+    for name in ["ground_effect", "takeoff_v1"] {
+        let cfg = task(name);
+        let reference = bits(&run(&cfg, 40, 1, true));
+        let per_step = reference.len() / STEPS;
+        for (n, threads) in [(40, 2), (40, 3), (61, 2), (61, 3)] {
+            let other = bits(&run(&cfg, n, threads, true));
+            let width = other.len() / STEPS;
+            for k in 0..STEPS {
+                assert_eq!(
+                    &other[k * width..k * width + per_step],
+                    &reference[k * per_step..(k + 1) * per_step],
+                    "{name}: step {k}, {n} craft on {threads} threads against 40 on one"
+                );
+            }
+        }
+        // A batch below the serial threshold is its first craft.
+        let small = bits(&run(&cfg, 9, 2, true));
+        let width = small.len() / STEPS;
+        for k in 0..STEPS {
+            assert_eq!(
+                &small[k * width..(k + 1) * width],
+                &reference[k * per_step..k * per_step + width],
+                "{name}: 9 craft (serial) at step {k}"
+            );
+        }
+    }
+}
+
+#[test]
+fn the_kernel_is_off_for_models_it_does_not_cover_and_on_by_default() {
+    let cfg = task("ground_effect");
+    let b = batch(&cfg, 4, 1, true);
+    assert_eq!(b.engine().kernel_isa(), Some(Isa::detect()));
+    let table = TaskBatch::new(
+        wise_core::Model::new(
+            std::sync::Arc::new(wise_core::Craft::load("wise18-table").unwrap()),
+            wise_core::Environment::default(),
+            HydroMethod::Planing,
+        ),
+        cfg,
+        BatchConfig::default(),
+        AutoReset::NextStep,
+    )
+    .unwrap();
+    assert_eq!(table.engine().kernel_isa(), None);
+}
