@@ -1017,12 +1017,12 @@ impl BatchEngine {
                     let m = b.len();
                     for k in 0..len {
                         let mut c = [None; CHUNK];
-                        for j in 0..m {
-                            c[j] = Some(controls[(k0 + k) * n + idx[j]]);
+                        for (cj, &i) in c.iter_mut().zip(idx) {
+                            *cj = Some(controls[(k0 + k) * n + i]);
                         }
                         stepper.advance(b, &c[..m]);
-                        for j in 0..m {
-                            hist[j][k].copy_from_slice(b.states[j].as_slice());
+                        for (row, s) in hist.iter_mut().zip(b.states.iter()) {
+                            row[k].copy_from_slice(s.as_slice());
                         }
                     }
                 };

@@ -105,7 +105,7 @@ impl FlightKernel {
             }
             _ => step_baseline(&self.constants, &block.state, &block.controls, dt, substeps),
         };
-        (y, good.0)
+        (y, good.to_bools())
     }
 }
 

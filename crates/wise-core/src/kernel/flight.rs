@@ -65,7 +65,7 @@ impl FlightConstants {
             return None;
         };
         let env = &model.env;
-        if !(env.air_density > 0.0) {
+        if env.air_density.is_nan() || env.air_density <= 0.0 {
             return None;
         }
         Some(FlightConstants {
@@ -140,7 +140,7 @@ fn thrust(p: &Propulsion, rho: f64, throttle: F4, v: F4) -> F4 {
         ThrustLaw::ActuatorDisk { disk_area } => {
             let k = 2.0 * rho * disk_area;
             let zero = F4::splat(0.0);
-            if !(k > 0.0) {
+            if k.is_nan() || k <= 0.0 {
                 return zero;
             }
             let pk = pw / k;

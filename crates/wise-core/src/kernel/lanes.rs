@@ -8,6 +8,9 @@
 //! contracts a·b + c into a fused multiply-add on its own, so the two instantiations round
 //! identically: their results are the same bits.
 
+// Index loops over the lanes on purpose: one statement per lane, the form the vectoriser packs.
+#![allow(clippy::needless_range_loop)]
+
 use std::ops::{Add, BitAnd, BitOr, Div, Mul, Neg, Not, Sub};
 
 /// Craft per kernel call.
@@ -23,9 +26,22 @@ pub struct F4(pub [f64; LANES]);
 #[repr(C, align(32))]
 pub struct U4(pub [u64; LANES]);
 
-/// A lane mask: `true` lanes take the first operand of [`M4::select`].
+/// A lane mask, each lane all ones (set) or all zeros, as vector compares give them: set lanes take
+/// the first operand of [`M4::select`]. Selects are bitwise (a & m | b & !m), so that they stay
+/// vector instructions: a mask of bools tempts the compiler back into branches around costly
+/// operands, one lane at a time.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct M4(pub [bool; LANES]);
+#[repr(C, align(32))]
+pub struct M4(pub [u64; LANES]);
+
+/// A set mask lane.
+const SET: u64 = u64::MAX;
+
+/// The mask lane of a condition.
+#[inline(always)]
+fn lane_mask(b: bool) -> u64 {
+    (b as u64).wrapping_neg()
+}
 
 macro_rules! lanewise {
     ($t:ident, $trait:ident, $f:ident, $op:tt) => {
@@ -125,9 +141,9 @@ macro_rules! compare {
         /// Lane-wise comparison (false where either lane is NaN, as IEEE says).
         #[inline(always)]
         pub fn $name(self, o: F4) -> M4 {
-            let mut r = [false; LANES];
+            let mut r = [0; LANES];
             for i in 0..LANES {
-                r[i] = self.0[i] $op o.0[i];
+                r[i] = lane_mask(self.0[i] $op o.0[i]);
             }
             M4(r)
         }
@@ -189,10 +205,10 @@ impl F4 {
         F4::splat(1.0).copysign(self)
     }
 
-    /// Whether each lane is finite (neither infinite nor NaN): x − x is 0 exactly then.
+    /// Whether each lane is finite (neither infinite nor NaN: |x| ≤ the largest double).
     #[inline(always)]
     pub fn is_finite(self) -> M4 {
-        (self - self).eq(F4::splat(0.0))
+        self.abs().le(F4::splat(f64::MAX))
     }
 
     /// The bits of each lane.
@@ -243,22 +259,22 @@ impl U4 {
 
     /// Logical shift left by `n` < 64.
     #[inline(always)]
-    pub fn shl(self, n: u32) -> U4 {
+    pub fn shift_left(self, n: u32) -> U4 {
         U4(self.0.map(|x| x << n))
     }
 
     /// Logical shift right by `n` < 64.
     #[inline(always)]
-    pub fn shr(self, n: u32) -> U4 {
+    pub fn shift_right(self, n: u32) -> U4 {
         U4(self.0.map(|x| x >> n))
     }
 
     /// Lane-wise equality.
     #[inline(always)]
     pub fn eq(self, o: U4) -> M4 {
-        let mut r = [false; LANES];
+        let mut r = [0; LANES];
         for i in 0..LANES {
-            r[i] = self.0[i] == o.0[i];
+            r[i] = lane_mask(self.0[i] == o.0[i]);
         }
         M4(r)
     }
@@ -268,31 +284,38 @@ impl M4 {
     /// Every lane `b`.
     #[inline(always)]
     pub fn splat(b: bool) -> M4 {
-        M4([b; LANES])
+        M4([lane_mask(b); LANES])
     }
 
     /// `a` where the mask is set, `b` elsewhere (both are computed: a branch as a select).
     #[inline(always)]
     pub fn select(self, a: F4, b: F4) -> F4 {
-        let mut r = b.0;
-        for i in 0..LANES {
-            if self.0[i] {
-                r[i] = a.0[i];
-            }
-        }
-        F4(r)
+        let m = U4(self.0);
+        F4::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
+    }
+
+    /// Lane `l` as a bool.
+    #[inline(always)]
+    pub fn lane(self, l: usize) -> bool {
+        self.0[l] != 0
+    }
+
+    /// The lanes as bools.
+    #[inline(always)]
+    pub fn to_bools(self) -> [bool; LANES] {
+        self.0.map(|m| m != 0)
     }
 
     /// Whether every lane is set.
     #[inline(always)]
     pub fn all(self) -> bool {
-        self.0.iter().all(|&b| b)
+        self.0.iter().fold(SET, |acc, &m| acc & m) != 0
     }
 
     /// Whether any lane is set.
     #[inline(always)]
     pub fn any(self) -> bool {
-        self.0.iter().any(|&b| b)
+        self.0.iter().fold(0, |acc, &m| acc | m) != 0
     }
 }
 
@@ -300,11 +323,7 @@ impl BitAnd for M4 {
     type Output = M4;
     #[inline(always)]
     fn bitand(self, o: M4) -> M4 {
-        let mut r = self.0;
-        for i in 0..LANES {
-            r[i] = self.0[i] & o.0[i];
-        }
-        M4(r)
+        M4((U4(self.0) & U4(o.0)).0)
     }
 }
 
@@ -312,11 +331,7 @@ impl BitOr for M4 {
     type Output = M4;
     #[inline(always)]
     fn bitor(self, o: M4) -> M4 {
-        let mut r = self.0;
-        for i in 0..LANES {
-            r[i] = self.0[i] | o.0[i];
-        }
-        M4(r)
+        M4((U4(self.0) | U4(o.0)).0)
     }
 }
 
@@ -324,7 +339,15 @@ impl Not for M4 {
     type Output = M4;
     #[inline(always)]
     fn not(self) -> M4 {
-        M4(self.0.map(|b| !b))
+        M4(self.0.map(|m| !m))
+    }
+}
+
+impl Not for U4 {
+    type Output = U4;
+    #[inline(always)]
+    fn not(self) -> U4 {
+        U4(self.0.map(|m| !m))
     }
 }
 
@@ -353,6 +376,6 @@ impl F4 {
     /// 2ⁿ for integer-valued lanes n in [−1022, 1023], built in the exponent field.
     #[inline(always)]
     pub fn exp2_int(self) -> F4 {
-        F4::from_bits(self.int_bits().wrapping_add(U4::splat(1023)).shl(52))
+        F4::from_bits(self.int_bits().wrapping_add(U4::splat(1023)).shift_left(52))
     }
 }

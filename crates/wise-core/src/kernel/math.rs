@@ -11,6 +11,10 @@
 //! domains a lane gives NaN (never a wrong finite number), which the kernel's finiteness check
 //! sends to the scalar path.
 
+// The coefficients are written digit for digit as Cephes prints them, so that they can be checked
+// against its sources; the compiler rounds each to the nearest double, as Cephes's C compiler does.
+#![allow(clippy::excessive_precision)]
+
 use super::lanes::{F4, U4};
 
 /// Horner evaluation of c[0] xⁿ + … + c[n] (Cephes `polevl`).
@@ -150,7 +154,10 @@ pub fn atan(x: F4) -> F4 {
     let a = x.abs();
     let big = a.gt(F4::splat(T3P8));
     let mid = a.gt(F4::splat(0.66)) & !big;
-    let t = big.select(-1.0 / a, mid.select((a - 1.0) / (a + 1.0), a));
+    // One division serves the three cases: −1/a, (a − 1)/(a + 1) and a/1 = a, each rounded once
+    // as Cephes's own.
+    let one = F4::splat(1.0);
+    let t = big.select(-one, mid.select(a - 1.0, a)) / big.select(a, mid.select(a + 1.0, one));
     let base = big.select(
         F4::splat(std::f64::consts::FRAC_PI_2),
         mid.select(F4::splat(std::f64::consts::FRAC_PI_4), F4::splat(0.0)),
@@ -196,8 +203,8 @@ pub fn cbrt(x: F4) -> F4 {
         4.023_897_956_454_475_212_692_4e-1,
     ];
     let bits = x.to_bits();
-    let biased = bits.shr(52); // sign bit 0 for the domain
-                               // frexp: m = x with its exponent set to that of ½.
+    let biased = bits.shift_right(52); // sign bit 0 for the domain
+                                       // frexp: m = x with its exponent set to that of ½.
     let m = F4::from_bits((bits & U4::splat(0x000F_FFFF_FFFF_FFFF)) | U4::splat(0x3FE0_0000_0000_0000));
     // The biased exponent as a float: the magic number's bits plus it, less the magic number.
     let magic = super::lanes::ROUND_MAGIC;
