@@ -4,7 +4,8 @@ What is checked:
 
 - the scripted take-off from Python is the Rust one: its history has the documented layout, its
   summary agrees with that history and with the ``takeoff`` command-line example (JSON and CSV,
-  bitwise), and a ``Simulator`` fed its commands reproduces every recorded state bitwise;
+  bitwise), and a ``Simulator`` fed its commands reproduces every recorded state bitwise on the
+  scalar path (within 1e-9 with the flight kernel);
 - ``rollout`` is repeated ``step``, bitwise, in the serial and in the parallel path;
 - determinism: results do not depend on the thread count nor on the batch size, a craft's
   random stream is (seed, index), ``reseed`` restarts the streams, masked resets draw only for
@@ -13,6 +14,7 @@ What is checked:
   actuators, and ``linearize`` is the Jacobian of ``derivatives`` (and predicts the nonlinear
   response to small disturbances);
 - a craft whose state turns non-finite is flagged and held without touching the others;
+- the SIMD flight kernel agrees with the scalar path it can be switched to;
 - ``forces`` columns, their sums and the static float;
 - the attributes, the preallocated state buffer and pickling.
 """
@@ -138,14 +140,24 @@ def test_takeoff_summary_agrees_with_its_history(takeoff_run, hydro: str) -> Non
 def test_simulator_fed_the_takeoff_commands_reproduces_it_bitwise(takeoff_run, make_sim, hydro: str) -> None:
     run = takeoff_run(hydro)
     states, commands = run["states"], run["commands"]
+    # The scripted take-off integrates on the scalar path: bitwise on it, and within 1e-9 with the
+    # climb through the SIMD flight kernel (the default).
     sim = make_sim(num_craft=1, hydro=hydro, dt=0.025, substeps=2)
-    sim.reset(state=states[0:1].copy())
-    assert_array_equal(sim.state[0], states[0])
-    got = np.empty((commands.shape[0], 8))
-    for k in range(commands.shape[0]):
-        got[k] = sim.step(commands[k : k + 1].copy())[0]
-    assert_array_equal(got, states[2::2])
-    assert not sim.faulted[0]
+    for kernel in (False, True):
+        sim.set_kernel(kernel)
+        try:
+            sim.reset(state=states[0:1].copy())
+            assert_array_equal(sim.state[0], states[0])
+            got = np.empty((commands.shape[0], 8))
+            for k in range(commands.shape[0]):
+                got[k] = sim.step(commands[k : k + 1].copy())[0]
+        finally:
+            sim.set_kernel(True)
+        if kernel:
+            assert_allclose(got, states[2::2], rtol=1e-9, atol=1e-9)
+        else:
+            assert_array_equal(got, states[2::2])
+        assert not sim.faulted[0]
 
 
 @pytest.mark.parametrize("hydro", HYDROS)
@@ -154,10 +166,19 @@ def test_one_substep_simulator_reproduces_every_physics_step(takeoff_run, make_s
     states, commands = run["states"], run["commands"]
     sim = make_sim(num_craft=1, hydro=hydro, dt=0.025, substeps=1)
     assert sim.control_dt == 0.025
-    sim.reset(state=states[0:1].copy())
-    # Each 0.05 s command is held over two 0.025 s control steps.
-    got = sim.rollout(np.repeat(commands, 2, axis=0).reshape(-1, 1, 2))[:, 0]
-    assert_array_equal(got, states)
+    # Each 0.05 s command is held over two 0.025 s control steps: bitwise on the scalar path, within
+    # 1e-9 with the flight kernel.
+    for kernel in (False, True):
+        sim.set_kernel(kernel)
+        try:
+            sim.reset(state=states[0:1].copy())
+            got = sim.rollout(np.repeat(commands, 2, axis=0).reshape(-1, 1, 2))[:, 0]
+        finally:
+            sim.set_kernel(True)
+        if kernel:
+            assert_allclose(got, states, rtol=1e-9, atol=1e-9)
+        else:
+            assert_array_equal(got, states)
 
 
 @pytest.mark.parametrize("hydro", HYDROS)
@@ -610,6 +631,31 @@ def test_no_water_forces_in_cruise(make_sim, cruise: dict) -> None:
     assert f["hydro_fx"][0] == f["hydro_fz"][0] == f["hydro_m"][0] == 0.0
     assert f["aero_fz"][0] < 0  # lift (body z points down)
     assert f["airspeed"][0] == pytest.approx(38.0, rel=1e-12)
+
+
+def test_the_flight_kernel_agrees_with_the_scalar_path_in_cruise(make_sim, cruise: dict) -> None:
+    # Craft in cruise at different pitch rates, 1 s each way: the SIMD flight kernel (the default)
+    # and the scalar reference path (set_kernel(False)) agree to 1e-9 (the Rust tests measure
+    # 1e-14 over whole episodes).
+    kernel, scalar = make_sim(num_craft=8, tag="kernel"), make_sim(num_craft=8, tag="scalar")
+    assert kernel.kernel in ("avx2+fma", "baseline")
+    scalar.set_kernel(False)
+    try:
+        assert scalar.kernel is None
+        states = np.repeat(cruise["state"][None, :], 8, axis=0)
+        states[:, Q] = np.linspace(-0.2, 0.2, 8)
+        controls = np.repeat(cruise["controls"][None, :], 8, axis=0)
+        for sim in (kernel, scalar):
+            sim.reset(state=states.copy())
+            for _ in range(20):
+                sim.step(controls)
+        assert not np.array_equal(kernel.state, scalar.state), "the kernel ran"
+        assert_allclose(kernel.state, scalar.state, rtol=1e-9, atol=1e-9)
+        with pytest.raises(TypeError, match="enabled"):
+            scalar.set_kernel("no")
+    finally:
+        scalar.set_kernel(True)
+    assert scalar.kernel == kernel.kernel
 
 
 # --- attributes, the state buffer, pickling --------------------------------------------------

@@ -142,6 +142,21 @@ impl Simulator {
         self.num_threads
     }
 
+    /// Step the craft in free flight over calm water through the SIMD flight kernel (`True`,
+    /// the default) or every craft through the scalar reference path (`False`); results agree
+    /// to about 1e-15 relative per step. For benchmarks and tests that compare the two.
+    fn set_kernel(&self, enabled: bool) -> PyResult<()> {
+        lock(&self.engine, CLASS)?.set_kernel(enabled);
+        Ok(())
+    }
+
+    /// The instruction set the flight kernel runs on (`"avx2+fma"` or `"baseline"`), `None`
+    /// when every craft takes the scalar path (switched off, or a model it does not cover).
+    #[getter]
+    fn kernel(&self) -> PyResult<Option<&'static str>> {
+        Ok(lock(&self.engine, CLASS)?.kernel_isa().map(|i| i.name()))
+    }
+
     /// Seed of the per-craft random streams (the last `reseed`).
     #[getter]
     fn seed(&self) -> PyResult<u64> {
