@@ -6,7 +6,9 @@ effect: the flight), every craft of the batch in its own episode, ended craft re
 step. The PID's actions are recorded once, closed loop, then every contender replays them from
 the same seeds, so all of them fly exactly the same episodes and only the stepping is timed:
 
-- ``WiseVectorEnv`` (one binding call per step for the whole batch), 1 and 2 threads;
+- ``WiseVectorEnv`` (one binding call per step for the whole batch), 1 and 2 threads, with the
+  SIMD flight kernel (the default: craft in free flight over calm water four at a time) and with
+  every craft on the scalar reference path (``TaskBatch.set_kernel(False)``), side by side;
 - the pure-Rust task batch on the same actions (``cargo run --release --example task_replay``,
   no Python in the loop), 1 and 2 threads;
 - Gymnasium's ``CartPoleVectorEnv`` and EnvPool's ``CartPole-v1`` (2 threads, ``pip install
@@ -35,6 +37,7 @@ import sys  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
 from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
 
 import gymnasium as gym  # noqa: E402
 import numpy as np  # noqa: E402
@@ -159,7 +162,7 @@ def main() -> int:
         parser.error(f"--binary: {args.binary} not found (cargo build --release --example task_replay)")
     n, repeats = args.num_envs, args.repeats
     tasks = args.tasks.split(",")
-    results: dict[str, dict] = {"num_envs": n, "repeats": repeats, "tasks": {}}
+    results: dict[str, Any] = {"num_envs": n, "repeats": repeats, "tasks": {}}
     rng = np.random.default_rng(0)
     poles = cartpole_contenders(n)
     pole_actions = rng.integers(0, 2, size=(CARTPOLE_STEPS, n)).astype(np.int32)
@@ -170,16 +173,23 @@ def main() -> int:
             recorded[task] = record(task, n)
             recorded[task].tofile(Path(tmp) / f"{task}.f32")
         envs = {(t, k): WiseVectorEnv(num_envs=n, task=t, num_threads=k) for t in tasks for k in (1, 2)}
+        scalar_envs = {key: WiseVectorEnv(num_envs=n, task=key[0], num_threads=key[1]) for key in envs}
+        for env in scalar_envs.values():
+            env._batch.set_kernel(False)
+        kernel_isa = next(iter(envs.values()))._batch.kernel
         times: dict[tuple[str, str, int], list[float]] = {}
         for _ in range(repeats):
             for (task, threads), env in envs.items():
                 path = Path(tmp) / f"{task}.f32"
                 times.setdefault((task, "python", threads), []).append(time_env(env, recorded[task]))
+                scalar = time_env(scalar_envs[(task, threads)], recorded[task])
+                times.setdefault((task, "scalar", threads), []).append(scalar)
                 rust = time_rust(args.binary, task, path, n, threads)
                 times.setdefault((task, "rust", threads), []).append(rust)
             for name, env in poles.items():
                 pole_times[name].append(time_cartpole(name, env, pole_actions))
     single = {task: single_env_rows(task, repeats) for task in tasks}
+    results["kernel"] = kernel_isa
 
     def rate(task: str, side: str, threads: int) -> float:
         return len(recorded[task]) * n / statistics.median(times[(task, side, threads)])
@@ -187,22 +197,26 @@ def main() -> int:
     pole_rates = {k: CARTPOLE_STEPS * n / statistics.median(v) for k, v in pole_times.items()}
     lines = [
         f"Episode mix (the PID from reset to each episode's end), N = {n}, env-steps per second, "
-        f"medians of {repeats} repeats:",
+        f"medians of {repeats} repeats; flight kernel on {kernel_isa}, and the scalar path "
+        "(`set_kernel(False)`) in the same run:",
         "",
-        "| task | threads | WiseVectorEnv | pure Rust | WiseVectorEnv / Rust | 2 threads / 1 (Python) "
+        "| task | threads | WiseVectorEnv | WiseVectorEnv, scalar path | kernel / scalar | pure Rust "
+        "| WiseVectorEnv / Rust | 2 threads / 1 (Python) "
         + "".join(f"| WiseVectorEnv / {k} " for k in pole_rates)
         + "|",
-        "|---|---|---|---|---|---|" + "---|" * len(pole_rates),
+        "|---|---|---|---|---|---|---|---|" + "---|" * len(pole_rates),
     ]
     for task in tasks:
         results["tasks"][task] = {"steps": len(recorded[task])}
         for threads in (1, 2):
             py, rs = rate(task, "python", threads), rate(task, "rust", threads)
+            sc = rate(task, "scalar", threads)
             scaling = f"{py / rate(task, 'python', 1):.2f}" if threads == 2 else ""
-            cells = [TASK_IDS[task], str(threads), f"{py:,.0f}", f"{rs:,.0f}", f"{py / rs:.3f}", scaling]
+            cells = [TASK_IDS[task], str(threads), f"{py:,.0f}", f"{sc:,.0f}", f"{py / sc:.2f}"]
+            cells += [f"{rs:,.0f}", f"{py / rs:.3f}", scaling]
             cells += [f"{py / r:.2f}" if threads == 2 else "" for r in pole_rates.values()]
             lines.append("| " + " | ".join(cells) + " |")
-            results["tasks"][task][f"threads_{threads}"] = {"python": py, "rust": rs}
+            results["tasks"][task][f"threads_{threads}"] = {"python": py, "python_scalar": sc, "rust": rs}
     lines += ["", f"CartPole at N = {n} (random actions), env-steps per second:", ""]
     lines += ["| env | env-steps/s |", "|---|---|"]
     lines += [f"| {k} | {v:,.0f} |" for k, v in pole_rates.items()]

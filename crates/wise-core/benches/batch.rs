@@ -5,7 +5,11 @@
 //!   cheapest second of the water run; the tasks' episode mix is in `benchmarks/bench_envs.py`);
 //! - `regime`: the same block from the states of the paper's scripted take-off at 18 s
 //!   (planing, the costliest regime) and at 30 s (flight in ground effect), commands held,
-//!   N = 4096.
+//!   N = 4096; in flight both through the SIMD flight kernel (`flight/kernel`, the default) and
+//!   through the scalar path alone (`flight/scalar`, `BatchEngine::set_kernel(false)`), side by
+//!   side in one run;
+//! - `kernel_call`: one kernel call (4 craft, one control step) on each instruction set against
+//!   the scalar path's 4 control steps of the same craft.
 //!
 //! `cargo bench -p wise-core --bench batch` (or `python benchmarks/bench_simulator.py`,
 //! which runs it beside the Python measurements and reads its medians).
@@ -15,6 +19,8 @@ use std::sync::Arc;
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use wise_core::batch::{BatchConfig, BatchEngine};
+use wise_core::integrator::rk4_step;
+use wise_core::kernel::{FlightKernel, Isa, LaneBlock, LANES};
 use wise_core::scenario::{run_takeoff, TakeoffSpec, DEFAULT_SUBSTEPS};
 use wise_core::state::{Controls, ELEVATOR, STATE_DIM, THROTTLE};
 use wise_core::{Craft, Environment, HydroMethod, Model};
@@ -69,13 +75,18 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("regime");
     group.sample_size(10);
     let n = 4096;
-    for (name, t) in [("planing", 18.0), ("flight", 30.0)] {
+    for (name, t, kernel) in [
+        ("planing", 18.0, true),
+        ("flight/kernel", 30.0, true),
+        ("flight/scalar", 30.0, false),
+    ] {
         let s = run.state_at(t).expect("inside the run");
         let flat: Vec<f64> = (0..n).flat_map(|_| s.iter().copied()).collect();
         assert_eq!(flat.len(), n * STATE_DIM);
         let controls = vec![Controls::new(s[THROTTLE], s[ELEVATOR]); n];
         for threads in [1usize, 2] {
             let mut engine = engine(&model, n, threads);
+            engine.set_kernel(kernel);
             let reset = |e: &mut BatchEngine| e.reset_to(&flat, None).expect("reset");
             group.throughput(Throughput::Elements((n * BLOCK_STEPS) as u64));
             group.bench_function(BenchmarkId::new(format!("{name}/threads={threads}"), n), |b| {
@@ -83,6 +94,34 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
+    group.finish();
+
+    // One kernel call against the scalar path on the same 4 craft in flight.
+    let s = run.state_at(30.0).expect("inside the run");
+    let u = Controls::new(s[THROTTLE], s[ELEVATOR]);
+    let lanes = LaneBlock::gather([&s; LANES], [(u.throttle, u.elevator); LANES]);
+    let (dt, sub) = (wise_core::batch::DEFAULT_DT, wise_core::batch::DEFAULT_SUBSTEPS);
+    let mut group = c.benchmark_group("kernel_call");
+    group.throughput(Throughput::Elements(LANES as u64));
+    for isa in [Isa::Avx2Fma, Isa::Baseline] {
+        let Some(kernel) = FlightKernel::with_isa(&model, isa) else {
+            continue;
+        };
+        group.bench_function(format!("flight/kernel/{}", isa.name()), |b| {
+            b.iter(|| kernel.step(std::hint::black_box(&lanes), dt, sub))
+        });
+    }
+    group.bench_function("flight/scalar", |b| {
+        b.iter(|| {
+            let mut out = [s; LANES];
+            for y in &mut out {
+                for _ in 0..sub {
+                    *y = rk4_step(|x| model.derivatives(x, &u), std::hint::black_box(y), dt);
+                }
+            }
+            out
+        })
+    });
     group.finish();
 }
 
