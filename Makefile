@@ -57,6 +57,8 @@ train: build
 		--out models/WiSE-TakeOff-v1 --torch-threads 1
 	$(PY) training/train.py --task WiSE-GroundEffectRough-v0 --algo ppo --config training/configs/ppo.yml \
 		--out models/WiSE-GroundEffectRough-v0 --torch-threads 1
+	$(PY) training/train.py --task WiSE-Landing-v0 --algo ppo --config training/configs/ppo.yml \
+		--out models/WiSE-Landing-v0 --torch-threads 1
 
 ## scores: the README's harness table (256 episodes, seeds 10000+), then the learning results over
 ## five training seeds (IQM with 95 % stratified-bootstrap intervals; runs kept in runs/multiseed)

@@ -100,10 +100,21 @@ WiSE-TakeOff-v1:
 WiSE-Landing-v0:
   n_envs: 256
   n_timesteps: !!float 1e7
-  # From scratch: the ground-effect tasks' hyperparameters without imitation; gamma 0.99 (a 5 s
-  # horizon) sees the touchdown coming from the flare. Seed 0 lands cleanly in 3-5 % of the
-  # episodes at sea states 0-3 after 10 M steps, below the PID's landing sequence (0-24 %): no
-  # landing policy is shipped yet.
+  # From imitation of the PID landing sequence (DAgger, 4 passes of 300 k states), then PPO with a
+  # narrow exploration (log_std_init -3) and a falling learning rate; the policy kept is the
+  # periodic evaluation's best (keep: best). Seed 0: the imitation succeeds in 31 % of the
+  # evaluation's episodes (sea states 0-3 drawn), and PPO never bettered it in 10 M steps (22 % at
+  # 2 M, 9-14 % after; with log_std_init -1 it fell to 0 % and 78 % crashes at 1 M), so the policy
+  # kept, and shipped, is the imitation's. It lands cleanly in 37 / 34 / 36 / 0 % of the episodes
+  # at sea states 0-3 against the PID sequence's 17 / 23 / 31 / 0 % on the same episodes (README,
+  # WiSE-Landing-v0). From scratch, the same PPO landed in 3-5 % after 10 M steps.
+  pretrain:
+    controller: pid
+    steps: !!float 3e5
+    iterations: 4
+    epochs: 5
+    learning_rate: !!float 1e-3
+  keep: best
   policy: MlpPolicy
   normalize: true
   n_steps: 64
@@ -111,9 +122,9 @@ WiSE-Landing-v0:
   n_epochs: 5
   gamma: 0.99
   gae_lambda: 0.95
-  learning_rate: !!float 3e-4
+  learning_rate: lin_1e-4
   clip_range: 0.2
   ent_coef: 0.0
   max_grad_norm: 0.5
-  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-1.0)"
+  policy_kwargs: "dict(net_arch=[64, 64], log_std_init=-3.0)"
   eval_every: !!float 1e6
