@@ -12,8 +12,10 @@
 #   seed 0, this curriculum at 20 M steps (1360 s): 83.2 % success, 0.4 % crash, 42.3 s to success
 #   seed 1, 24 M steps (1398 s): 0 % (hops along the surface at 32-36 m/s, never clear for good)
 #   seed 2, 24 M steps (1239 s): 100 %, 0 % crash, 39.7 s to success
+#   seeds 3 and 4, 24 M steps (971 and 1015 s, two at once): 0 % in the periodic evaluation (seed 3
+#   never leaves the water; seed 4 flies, height RMSE 0.52 m, never in the band)
 # So it learns the take-off sooner than ppo.yml's plain 40 M steps (success from ~14-16 M steps
-# where it succeeds), but not reliably: 1 of 3 seeds fails.
+# where it succeeds), but not reliably: 3 of 5 seeds fail.
 # Tried before (seed 0, 0 % success on the suite either way): fast starts only first (18-26,
 # then 8-26, 0-26 m/s) learned to idle at rest, a regime it had never seen, and to hop and
 # crash at speed (0 % on every start range at 8 M steps); 0-26 m/s for 6 M steps then 0-16 and
