@@ -165,6 +165,85 @@ def test_same_episodes_for_one_and_two_threads(tmp_path: Path) -> None:
         np.testing.assert_array_equal(x, y)
 
 
+def _arrays(x) -> list[np.ndarray]:
+    """Every numpy array inside a step's result (tuples, dicts, SB3's info mappings)."""
+    if isinstance(x, np.ndarray):
+        return [x] if x.dtype != object else [a for v in x if v is not None for a in _arrays(v)]
+    if isinstance(x, dict) or hasattr(x, "keys"):
+        return [a for k in x.keys() for a in _arrays(x[k])]
+    if isinstance(x, (tuple, list)):
+        return [a for v in x for a in _arrays(v)]
+    return []
+
+
+@pytest.mark.parametrize("kind", ["gymnasium", "gymnasium_same_step", "sb3", "task_batch"])
+def test_what_a_step_returns_is_the_callers_to_keep(tmp_path: Path, kind: str) -> None:
+    """The arrays of one step (observations, rewards, flags, infos, final observations) are
+    never written by the next step and share no memory with its arrays."""
+    task = short_task(tmp_path, "ground_effect", 1.0)  # episodes end every 20 steps
+    n = 16
+    if kind == "sb3":
+        env = WiseVecEnv(num_envs=n, task=task)
+        env.seed(3)
+        env.reset()
+
+        def step(a):
+            return env.step(a)
+    elif kind == "task_batch":
+        batch = wise_gym._core.TaskBatch(task=task, num_envs=n)
+        batch.reset(seeds=list(range(n)))
+        step = batch.step
+    else:
+        mode = AutoresetMode.SAME_STEP if kind == "gymnasium_same_step" else AutoresetMode.NEXT_STEP
+        env = WiseVectorEnv(num_envs=n, task=task, autoreset_mode=mode)
+        env.reset(seed=3)
+        step = env.step
+    rng = np.random.default_rng(0)
+    held, ended = [], 0
+    for _ in range(45):
+        result = step(rng.uniform(-1, 1, size=(n, 2)).astype(np.float32))
+        arrays = _arrays(result)
+        for old, _ in held[-3:]:
+            for a in arrays:
+                assert not any(np.shares_memory(a, o) for o in old)
+        for old, values in held:
+            for o, v in zip(old, values, strict=True):
+                np.testing.assert_array_equal(o, v)
+        held.append((arrays, [a.copy() for a in arrays]))
+        if isinstance(result, dict):
+            flags = result["terminated"] | result["truncated"]
+        else:  # Gymnasium's (obs, reward, terminated, truncated, info), SB3's (obs, reward, done, infos)
+            flags = result[2] | result[3] if len(result) == 5 else result[2]
+        ended += int(np.sum(flags))
+    assert ended >= n  # the steps at ends of episodes (final observations, summaries) were seen
+
+
+def test_task_batch_reuses_only_the_arrays_nobody_holds() -> None:
+    """A step writes into arrays no one outside holds (the same memory comes back when the
+    caller lets go), never into arrays held whole or through a view."""
+    n = 8
+    batch = wise_gym._core.TaskBatch(task="ground_effect", num_envs=n)
+    batch.reset(seeds=list(range(n)))
+    a = np.zeros((n, 2), np.float32)
+
+    def address(out: dict) -> int:
+        return out["obs"].__array_interface__["data"][0]
+
+    first = address(batch.step(a))  # the result is dropped at once
+    assert address(batch.step(a)) == first  # so its arrays are written again
+    held = batch.step(a)
+    view = held["obs"][:, :4]  # a view of one array keeps the whole set out of use
+    kept = view.copy()
+    del held
+    for _ in range(5):
+        out = batch.step(a)
+        assert address(out) != first
+        del out
+    np.testing.assert_array_equal(view, kept)
+    # The craft moved on meanwhile, so an overwrite would have shown.
+    assert not np.array_equal(batch.step(a)["obs"][:, :4], kept)
+
+
 # -- wrappers and training ------------------------------------------------------------------------
 
 

@@ -337,7 +337,7 @@ class WiseEnv(_OnTaskBatch, gym.Env):
                 self.render()
         info = {"potential": float(out["potential"][0])}
         info.update({k: float(v[0]) for k, v in _draw_info(self._batch, out["reset"]).items() if k[0] != "_"})
-        return out["obs"][0].copy(), info
+        return out["obs"][0], info
 
     def step(self, action):
         if not self._started:
@@ -355,7 +355,7 @@ class WiseEnv(_OnTaskBatch, gym.Env):
         self._view.record(self._batch.state[0], out["obs"][0], float(out["reward"][0]))
         if self.render_mode == "human":
             self.render()
-        return out["obs"][0].copy(), float(out["reward"][0]), terminated, truncated, info
+        return out["obs"][0], float(out["reward"][0]), terminated, truncated, info
 
     def render(self) -> np.ndarray | None:
         """The side view of the craft: an (H, W, 3) uint8 array (``"rgb_array"``), or ``None``
@@ -520,8 +520,8 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
             seeds = [next(fresh) if s is None else s for s in (seeds or [None] * self.num_envs)]
         self._seeded = self._started = True
         out = self._batch.reset(seeds=seeds, mask=mask)
-        obs = out["obs"].copy()
-        reset = out["reset"].copy() if mask is None else mask.copy()
+        obs = out["obs"]
+        reset = out["reset"] if mask is None else mask.copy()
         if self._view is not None and (mask is None or mask[self.render_craft]):
             i = self.render_craft
             self._view.reset(self._batch.state[i], obs[i])
@@ -539,10 +539,9 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
                 f"invalid argument `actions`: expected shape ({self.num_envs}, 2), got {a.shape}"
             )
         out = self._batch.step(a)
-        obs = out["obs"].copy()
-        rewards = out["reward"].copy()
-        terminated = out["terminated"].copy()
-        truncated = out["truncated"].copy()
+        # The core's arrays are new at every call: handed out as they are.
+        obs, rewards = out["obs"], out["reward"]
+        terminated, truncated = out["terminated"], out["truncated"]
         infos = self._infos(out, terminated | truncated)
         if self._view is not None:
             i = self.render_craft
@@ -584,20 +583,31 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
         stepped = (
             ~out["reset"] if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.ones(self.num_envs, bool)
         )
+        # The core's arrays are the step's own (new at every call): the terms go out as views of
+        # them (a column per term), the masks as rows of one new array.
+        nt = len(self._term_keys)
+        terms = out["terms"]
+        masks = np.empty((nt + 1, self.num_envs), bool)
+        masks[:nt] = stepped
+        masks[nt] = True
         step_info: dict[str, Any] = {}
         for k, key in enumerate(self._term_keys):
-            step_info[key] = out["terms"][:, k].copy()
-            step_info["_" + key] = stepped.copy()
-        step_info["potential"] = out["potential"].copy()
-        step_info["_potential"] = np.ones(self.num_envs, bool)
+            step_info[key] = terms[:, k]
+            step_info["_" + key] = masks[k]
+        step_info["potential"] = out["potential"]
+        step_info["_potential"] = masks[nt]
         if done.any():
+            ne = len(self._ep_keys)
+            ended = np.empty((ne + 2, self.num_envs), bool)
+            ended[:] = done
+            episode = np.where(done[:, None], out["episode"], 0.0)
             step_info["is_success"] = out["success"] & done
-            step_info["_is_success"] = done.copy()
+            step_info["_is_success"] = ended[ne]
             step_info["reason"] = np.where(done, out["reason"], 0).astype(np.int64)
-            step_info["_reason"] = done.copy()
+            step_info["_reason"] = ended[ne + 1]
             for k, key in enumerate(self._ep_keys):
-                step_info[key] = np.where(done, out["episode"][:, k], 0.0)
-                step_info["_" + key] = done.copy()
+                step_info[key] = episode[:, k]
+                step_info["_" + key] = ended[k]
         if self.autoreset_mode != AutoresetMode.SAME_STEP or not done.any():
             return step_info
         # SAME_STEP: the ended craft's step info moves into final_info; at top level they
@@ -616,7 +626,7 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
                 infos["_" + key] = keep & step_info["_" + key]
         final_obs = np.full(self.num_envs, None, dtype=object)
         for i in np.flatnonzero(done):
-            final_obs[i] = out["final_obs"][i].copy()
+            final_obs[i] = out["final_obs"][i]
         final_info = {}
         for key, value in step_info.items():
             if key.startswith("_") or key == "potential":

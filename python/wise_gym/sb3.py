@@ -47,19 +47,19 @@ class _InfoKeys:
 
 
 class _StepArrays:
-    """The arrays of one step, copied once from the core's output buffers."""
+    """The arrays of one step (the core's, new at every call: nothing to copy)."""
 
     def __init__(self, out: dict[str, np.ndarray], dones: np.ndarray, keys: _InfoKeys) -> None:
         self.keys = keys
         self.dones = dones
-        self.terms = out["terms"].copy()
-        self.potential = out["potential"].copy()
+        self.terms = out["terms"]
+        self.potential = out["potential"]
         self.time_limit = out["truncated"] & ~out["terminated"]
         if dones.any():
-            self.success = out["success"].copy()
-            self.reason = out["reason"].copy()
-            self.episode = out["episode"].copy()
-            self.final_obs = out["final_obs"].copy()
+            self.success = out["success"]
+            self.reason = out["reason"]
+            self.episode = out["episode"]
+            self.final_obs = out["final_obs"]
 
     def value(self, i: int, key: str) -> Any:
         k = self.keys
@@ -227,7 +227,7 @@ class WiseVecEnv(VecEnv):
         self.reset_infos = [{} for _ in range(self.num_envs)]
         self._reset_seeds()
         self._reset_options()
-        return out["obs"].copy()
+        return out["obs"]
 
     def step_async(self, actions: np.ndarray) -> None:
         a = np.asarray(actions, dtype=np.float32)
@@ -259,7 +259,7 @@ class WiseVecEnv(VecEnv):
                 self._view.record(self._batch.state[i], out["obs"][i], float(out["reward"][i]))
             if self.render_mode == "human":
                 self.render()
-        return out["obs"].copy(), out["reward"].astype(np.float32), dones, infos
+        return out["obs"], out["reward"].astype(np.float32), dones, infos
 
     def render(self, mode: str | None = None) -> np.ndarray | None:
         """The side view of craft ``render_craft`` (``"rgb_array"``: an (H, W, 3) uint8 array)."""

@@ -105,10 +105,10 @@ pub fn indices(craft: Option<Vec<i64>>, name: &str) -> PyResult<Option<Vec<usize
 
 /// Write into a numpy array that Python sees read-only: lift the flag, fill, set it again
 /// (also when filling fails).
-pub fn write_readonly<T: numpy::Element, D: numpy::ndarray::Dimension>(
+pub fn write_readonly<T: numpy::Element, D: numpy::ndarray::Dimension, R>(
     arr: &Bound<'_, numpy::PyArray<T, D>>,
-    fill: impl FnOnce(&mut [T]),
-) -> PyResult<()> {
+    fill: impl FnOnce(&mut [T]) -> R,
+) -> PyResult<R> {
     let flags = arr.getattr("flags")?;
     flags.setattr("writeable", true)?;
     let written = arr

@@ -6,6 +6,7 @@ mod error;
 mod facts;
 mod guard;
 mod mppi;
+mod outputs;
 mod physics;
 mod simulator;
 mod surroundings;

@@ -3,47 +3,32 @@
 
 use std::sync::Mutex;
 
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
 use wise_core::batch::{BatchConfig, DEFAULT_DT, DEFAULT_SUBSTEPS};
 use wise_core::task::{
-    AutoReset, TaskBatch as CoreBatch, TaskConfig, TaskSnapshot, EPISODE_NAMES, OBS_DIM, OBS_NAMES, OBS_SCALES,
-    OBS_UNITS, REASON_NAMES, TERM_NAMES,
+    AutoReset, TaskBatch as CoreBatch, TaskConfig, TaskSnapshot, EPISODE_NAMES, OBS_NAMES, OBS_SCALES, OBS_UNITS,
+    REASON_NAMES, TERM_NAMES,
 };
 use wise_core::{snapshot, Environment, HydroMethod, Model, STATE_DIM};
 
 use crate::arrays::{self, write_readonly};
 use crate::error::{argument, IntoPy};
 use crate::guard::{interruptible, lock};
+use crate::outputs::OutputPool;
 use crate::simulator::count_arg;
-use wise_core::task::rows::OutputRows;
 
 const CLASS: &str = "TaskBatch";
 /// Snapshot kind of a `TaskBatch`.
 const KIND: &str = "task";
 
-/// The output buffers, preallocated once and overwritten by every reset and step.
-struct Buffers {
-    obs: Py<PyArray2<f32>>,
-    reward: Py<PyArray1<f64>>,
-    terminated: Py<PyArray1<bool>>,
-    truncated: Py<PyArray1<bool>>,
-    terms: Py<PyArray2<f64>>,
-    reason: Py<PyArray1<u8>>,
-    success: Py<PyArray1<bool>>,
-    episode: Py<PyArray2<f64>>,
-    final_obs: Py<PyArray2<f32>>,
-    reset: Py<PyArray1<bool>>,
-    potential: Py<PyArray1<f64>>,
-    final_potential: Py<PyArray1<f64>>,
-}
-
 /// N episodes of one task, stepped in parallel.
 #[pyclass(module = "wise_gym._core", name = "TaskBatch", frozen)]
 pub struct TaskBatch {
     batch: Mutex<CoreBatch>,
-    buffers: Buffers,
+    /// The arrays that resets and steps return.
+    outputs: OutputPool,
     /// (N, S) physical states, read-only to Python, published with the outputs.
     state: Py<PyArray2<f64>>,
     num_envs: usize,
@@ -84,75 +69,16 @@ fn autoreset_name(mode: AutoReset) -> &'static str {
     }
 }
 
-fn err(e: numpy::BorrowError) -> PyErr {
-    argument("buffer", e.to_string())
-}
-
 impl TaskBatch {
     /// The core batch, for another binding that reads it (MPPI); `ConcurrentUseError` while in use.
     pub(crate) fn core(&self) -> PyResult<std::sync::MutexGuard<'_, CoreBatch>> {
         lock(&self.batch, CLASS)
     }
 
-    /// Write the outputs and states into the arrays Python reads (the core fills them, in
-    /// parallel, with the GIL released; the state array is read-only to Python between steps).
-    fn publish(&self, py: Python<'_>, batch: &CoreBatch) -> PyResult<()> {
-        let b = &self.buffers;
-        let slice = |e: numpy::AsSliceError| argument("buffer", e.to_string());
-        let state = self.state.bind(py);
-        let flags = state.getattr("flags")?;
-        flags.setattr("writeable", true)?;
-        let written = (|| {
-            let mut obs = b.obs.bind(py).try_readwrite().map_err(err)?;
-            let mut fin = b.final_obs.bind(py).try_readwrite().map_err(err)?;
-            let mut reward = b.reward.bind(py).try_readwrite().map_err(err)?;
-            let mut term = b.terminated.bind(py).try_readwrite().map_err(err)?;
-            let mut trunc = b.truncated.bind(py).try_readwrite().map_err(err)?;
-            let mut terms = b.terms.bind(py).try_readwrite().map_err(err)?;
-            let mut reason = b.reason.bind(py).try_readwrite().map_err(err)?;
-            let mut success = b.success.bind(py).try_readwrite().map_err(err)?;
-            let mut episode = b.episode.bind(py).try_readwrite().map_err(err)?;
-            let mut reset = b.reset.bind(py).try_readwrite().map_err(err)?;
-            let mut potential = b.potential.bind(py).try_readwrite().map_err(err)?;
-            let mut final_potential = b.final_potential.bind(py).try_readwrite().map_err(err)?;
-            let mut states = state.try_readwrite().map_err(err)?;
-            let rows = OutputRows {
-                obs: obs.as_slice_mut().map_err(slice)?,
-                final_obs: fin.as_slice_mut().map_err(slice)?,
-                reward: reward.as_slice_mut().map_err(slice)?,
-                terminated: term.as_slice_mut().map_err(slice)?,
-                truncated: trunc.as_slice_mut().map_err(slice)?,
-                terms: terms.as_slice_mut().map_err(slice)?,
-                reason: reason.as_slice_mut().map_err(slice)?,
-                success: success.as_slice_mut().map_err(slice)?,
-                episode: episode.as_slice_mut().map_err(slice)?,
-                reset: reset.as_slice_mut().map_err(slice)?,
-                potential: potential.as_slice_mut().map_err(slice)?,
-                final_potential: final_potential.as_slice_mut().map_err(slice)?,
-                states: states.as_slice_mut().map_err(slice)?,
-            };
-            py.detach(|| batch.write_rows(rows)).py()
-        })();
-        flags.setattr("writeable", false)?;
-        written
-    }
-
-    fn outputs<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let b = &self.buffers;
-        let d = PyDict::new(py);
-        d.set_item("obs", b.obs.bind(py))?;
-        d.set_item("reward", b.reward.bind(py))?;
-        d.set_item("terminated", b.terminated.bind(py))?;
-        d.set_item("truncated", b.truncated.bind(py))?;
-        d.set_item("terms", b.terms.bind(py))?;
-        d.set_item("reason", b.reason.bind(py))?;
-        d.set_item("success", b.success.bind(py))?;
-        d.set_item("episode", b.episode.bind(py))?;
-        d.set_item("final_obs", b.final_obs.bind(py))?;
-        d.set_item("reset", b.reset.bind(py))?;
-        d.set_item("potential", b.potential.bind(py))?;
-        d.set_item("final_potential", b.final_potential.bind(py))?;
-        Ok(d)
+    /// The outputs of the last reset or step as a dict of arrays that are the caller's to keep
+    /// (see `outputs`), and the states into `state` (read-only to Python between calls).
+    fn publish<'py>(&self, py: Python<'py>, batch: &CoreBatch) -> PyResult<Bound<'py, PyDict>> {
+        write_readonly(self.state.bind(py), |states| self.outputs.publish(py, batch, states))?
     }
 }
 
@@ -198,22 +124,8 @@ impl TaskBatch {
                 CoreBatch::new(model, cfg, config, mode)
             })
             .py()?;
-        let buffers = Buffers {
-            obs: PyArray2::<f32>::zeros(py, [n, OBS_DIM], false).unbind(),
-            reward: PyArray1::<f64>::zeros(py, n, false).unbind(),
-            terminated: PyArray1::<bool>::zeros(py, n, false).unbind(),
-            truncated: PyArray1::<bool>::zeros(py, n, false).unbind(),
-            terms: PyArray2::<f64>::zeros(py, [n, TERM_NAMES.len()], false).unbind(),
-            reason: PyArray1::<u8>::zeros(py, n, false).unbind(),
-            success: PyArray1::<bool>::zeros(py, n, false).unbind(),
-            episode: PyArray2::<f64>::zeros(py, [n, EPISODE_NAMES.len()], false).unbind(),
-            final_obs: PyArray2::<f32>::zeros(py, [n, OBS_DIM], false).unbind(),
-            reset: PyArray1::<bool>::zeros(py, n, false).unbind(),
-            potential: PyArray1::<f64>::zeros(py, n, false).unbind(),
-            final_potential: PyArray1::<f64>::zeros(py, n, false).unbind(),
-        };
         let tb = TaskBatch {
-            buffers,
+            outputs: OutputPool::new(py, n)?,
             state: PyArray2::<f64>::zeros(py, [n, STATE_DIM], false).unbind(),
             num_envs: n,
             num_threads: batch.num_threads(),
@@ -382,7 +294,7 @@ impl TaskBatch {
 
     /// Reset the selected episodes (all if `mask` is None). `seeds`, if given, is one entry
     /// per craft: an integer in [0, 2**64) gives that craft a stream of its own seed, None
-    /// lets it continue on its stream. Returns the output buffers (a dict of arrays).
+    /// lets it continue on its stream. Returns the outputs (a dict of new arrays).
     #[pyo3(signature = (seeds = None, mask = None))]
     fn reset<'py>(
         &self,
@@ -396,14 +308,13 @@ impl TaskBatch {
         let seeds = seeds.map(|s| arrays::seeds(s, "seed", n)).transpose()?;
         let b = &mut *batch;
         py.detach(|| b.reset(seeds.as_deref(), mask.as_deref())).py()?;
-        self.publish(py, &batch)?;
-        self.outputs(py)
+        self.publish(py, &batch)
     }
 
     /// The single-environment step: one call for a batch of one craft, `action` two numbers
     /// in [−1, 1] (a float32/float64 array of 2, or a sequence). Returns `(obs (14,) float32,
     /// reward, terminated, truncated, info)` with the info of `WiseEnv.step` built here, and
-    /// refreshes `state`; the output buffers of `step` are not refreshed.
+    /// refreshes `state`.
     fn step_one<'py>(&self, py: Python<'py>, action: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyTuple>> {
         if self.num_envs != 1 {
             return Err(argument(
@@ -443,7 +354,7 @@ impl TaskBatch {
     }
 
     /// One control step under `actions` (N, 2) in [−1, 1] (float32 or float64; clipped).
-    /// Returns the output buffers. Ctrl-C stops a long step with nothing changed.
+    /// Returns the outputs (a dict of new arrays). Ctrl-C stops a long step with nothing changed.
     fn step<'py>(&self, py: Python<'py>, actions: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
         let mut batch = lock(&self.batch, CLASS)?;
         let n = self.num_envs;
@@ -466,8 +377,7 @@ impl TaskBatch {
         let b = &mut *batch;
         let result = interruptible(py, |stop| b.step_interruptible(&acts, Some(stop)));
         result?;
-        self.publish(py, &batch)?;
-        self.outputs(py)
+        self.publish(py, &batch)
     }
 
     /// The start distribution of every reset from now on, explicit and automatic (a curriculum):
@@ -527,14 +437,13 @@ impl TaskBatch {
 
     /// Put a `snapshot` back: into the episodes it was taken from, or into `craft` (as many
     /// indices as it holds; a one-craft snapshot is copied into every index given). The
-    /// output buffers then hold the restored episodes' last outputs.
+    /// outputs returned are the restored episodes' last outputs.
     #[pyo3(signature = (data, craft = None))]
     fn restore<'py>(&self, py: Python<'py>, data: &[u8], craft: Option<Vec<i64>>) -> PyResult<Bound<'py, PyDict>> {
         let mut batch = lock(&self.batch, CLASS)?;
         let snap: TaskSnapshot = snapshot::decode(data, KIND, self.identity).py()?;
         let craft = arrays::indices(craft, "craft")?;
         batch.restore(&snap, craft.as_deref()).py()?;
-        self.publish(py, &batch)?;
-        self.outputs(py)
+        self.publish(py, &batch)
     }
 }
