@@ -61,15 +61,18 @@ train: build
 		--out models/WiSE-Landing-v0 --torch-threads 1
 
 ## scores: the README's harness table (256 episodes, seeds 10000+), then the learning results over
-## five training seeds (IQM with 95 % stratified-bootstrap intervals; runs kept in runs/multiseed)
+## five training seeds (IQM with 95 % stratified-bootstrap intervals; runs kept in runs/multiseed*)
 scores: build
 	$(PY) scripts/score_table.py --episodes 256 --markdown benchmarks/scores.md
 	$(PY) scripts/multiseed.py --task WiSE-GroundEffect-v0 --config training/configs/ppo.yml \
 		--markdown benchmarks/multiseed_ground_effect.md --json benchmarks/multiseed_ground_effect.json --retrain
 	$(PY) scripts/multiseed.py --task WiSE-TakeOff-v0 --config training/configs/ppo.yml \
 		--markdown benchmarks/multiseed_takeoff.md --json benchmarks/multiseed_takeoff.json --retrain
-	$(PY) scripts/multiseed.py --task WiSE-TakeOff-v1 --config training/configs/ppo.yml \
+	$(PY) scripts/multiseed.py --task WiSE-TakeOff-v1 --config training/configs/curriculum_v1.yml \
+		--runs runs/multiseed-curriculum \
 		--markdown benchmarks/multiseed_takeoff_v1.md --json benchmarks/multiseed_takeoff_v1.json --retrain
+	$(PY) scripts/multiseed.py --task WiSE-TakeOff-v1 --config training/configs/ppo.yml \
+		--markdown benchmarks/multiseed_takeoff_v1_plain.md --json benchmarks/multiseed_takeoff_v1_plain.json --retrain
 
 ## bench: the README's throughput figures on the episode mix (EnvPool installed beside, for the
 ## comparison), then where the thread pool starts to pay; about 10 minutes on 2 cores

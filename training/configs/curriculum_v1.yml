@@ -8,21 +8,18 @@
 # take-off start can be) faster than ~27 m/s is thrown out of the water and falls back hard (the
 # PID crashes 52 % of starts at 27-30 m/s and all at 30-34 m/s). The last stage is the task
 # file's own start (null: [0, 6] m/s).
-# Results (256 episodes, seeds 10000+; issue 11 asks >= 90 % on every training seed in <= 30 min):
-#   seed 0, this curriculum at 20 M steps (1360 s): 83.2 % success, 0.4 % crash, 42.3 s to success
-#   seed 1, 24 M steps (1398 s): 0 % (hops along the surface at 32-36 m/s, never clear for good)
-#   seed 2, 24 M steps (1239 s): 100 %, 0 % crash, 39.7 s to success
-#   seeds 3 and 4, 24 M steps (971 and 1015 s, two at once): 0 % in the periodic evaluation (seed 3
-#   never leaves the water; seed 4 flies, height RMSE 0.52 m, never in the band)
-# So it learns the take-off sooner than ppo.yml's plain 40 M steps (success from ~14-16 M steps
-# where it succeeds), but not reliably: 3 of 5 seeds fail.
-# Tried before (seed 0, 0 % success on the suite either way): fast starts only first (18-26,
-# then 8-26, 0-26 m/s) learned to idle at rest, a regime it had never seen, and to hop and
-# crash at speed (0 % on every start range at 8 M steps); 0-26 m/s for 6 M steps then 0-16 and
-# null from 10 M steps learned to run through the hump and fly, but not to settle in the band
-# within 16 M steps (height RMSE 0.74 m, pitch 6.9 deg RMS).
+# gamma 0.998 (a 25 s horizon) and GAE lambda 0.98: from the hump at ~19 m/s the lift-off is
+# 10-15 s away, beyond the 5 s horizon of gamma 0.99, so with 0.99 the seconds saved by running
+# through the hump and rotating were invisible and 3 of 5 training seeds settled on the water.
+# Results (256 episodes, seeds 10000+, `scripts/multiseed.py`, benchmarks/multiseed_takeoff_v1.md):
+#   seeds 0, 1, 3, 4: 100 / 100 / 100 / 96.9 % success, 35.1-37.4 s to success (the PID: 99.6 %,
+#   48.8 s); seed 2: 0 % (it runs through the hump and skims at 44 m/s nose down, never rotating).
+#   IQM over the 5 seeds 99.0 % [32.3, 100]. 24 M steps: about 11 min alone on this 2-core
+#   machine (38 k steps/s); 1117-1514 s here with two or three runs sharing the cores.
+# With gamma 0.99 (this file before): 83 / 0 / 100 / 0 / 0 % over seeds 0-4
+# (benchmarks/curriculum_takeoff_v1.md).
 # Each stage's `start` replaces fields of the task file's [start] (`WiseVecEnv.set_start`);
-# `until` is in timesteps. The PPO hyperparameters are those of ppo.yml's WiSE-TakeOff-v1.
+# `until` is in timesteps. The other PPO hyperparameters are those of ppo.yml's WiSE-TakeOff-v1.
 #
 #   python training/train.py --task WiSE-TakeOff-v1 --algo ppo --config training/configs/curriculum_v1.yml \
 #       --out runs/cv1-seed0 --seed 0 --no-progress
@@ -39,8 +36,8 @@ WiSE-TakeOff-v1:
   n_steps: 128
   batch_size: 8192
   n_epochs: 5
-  gamma: 0.99
-  gae_lambda: 0.95
+  gamma: 0.998
+  gae_lambda: 0.98
   learning_rate: !!float 3e-4
   clip_range: 0.2
   ent_coef: 0.0
