@@ -14,7 +14,10 @@ the same seeds, so all of them fly exactly the same episodes and only the steppi
 - Gymnasium's ``CartPoleVectorEnv`` and EnvPool's ``CartPole-v1`` (2 threads, ``pip install
   envpool``; left out with a note when it is not installed), at the same N;
 - one ``gym.make`` env (the wrappers included) against ``Simulator.step`` at N = 1 on the same
-  episode (the same states and commands).
+  episode (the same states and commands);
+- stable-baselines3's ``WiseVecEnv`` (what ``training/train.py`` steps, its per-craft infos built
+  lazily) against ``WiseVectorEnv`` on the same episodes, 2 threads, at N = 256 (the training
+  batch of the configs) and at N.
 
 Every contender is run once per repeat, in turn, and the table gives medians over repeats.
 
@@ -45,6 +48,7 @@ import numpy as np  # noqa: E402
 import wise_gym  # noqa: E402
 from wise_gym.controllers import make_controller  # noqa: E402
 from wise_gym.envs import TASKS, WiseVectorEnv  # noqa: E402
+from wise_gym.sb3 import WiseVecEnv  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 #: The registered id of each task file, for the single-env rows.
@@ -73,6 +77,17 @@ def record(task: str, n: int) -> np.ndarray:
 def time_env(env: WiseVectorEnv, actions: np.ndarray) -> float:
     """Seconds to step ``env`` through ``actions`` from the seeds of the recording."""
     env.reset(seed=0)
+    t0 = time.perf_counter()
+    for a in actions:
+        env.step(a)
+    return time.perf_counter() - t0
+
+
+def time_sb3(env: WiseVecEnv, actions: np.ndarray) -> float:
+    """Seconds to step the SB3 ``env`` through ``actions`` from the seeds of the recording (craft i
+    from seed i, as ``WiseVectorEnv.reset(seed=0)``)."""
+    env.seed(0)
+    env.reset()
     t0 = time.perf_counter()
     for a in actions:
         env.step(a)
@@ -147,6 +162,29 @@ def single_env_rows(task: str, repeats: int) -> tuple[float, float]:
     return statistics.median(env_times) / length * 1e6, statistics.median(sim_times) / length * 1e6
 
 
+#: The batch the training configs step (``n_envs`` in ``training/configs/ppo.yml``).
+SB3_TRAINING_ENVS = 256
+
+
+def sb3_rows(task: str, sizes: list[int], repeats: int) -> dict[int, tuple[float, float]]:
+    """{N: (WiseVectorEnv env-steps/s, WiseVecEnv env-steps/s)} on the PID's episodes at each N,
+    2 threads, the two timed in turn each repeat."""
+    out = {}
+    for size in sizes:
+        actions = record(task, size)
+        gym_env = WiseVectorEnv(num_envs=size, task=task, num_threads=2)
+        sb3_env = WiseVecEnv(TASK_IDS[task], num_envs=size, num_threads=2)
+        gym_times, sb3_times = [], []
+        for _ in range(repeats):
+            gym_times.append(time_env(gym_env, actions))
+            sb3_times.append(time_sb3(sb3_env, actions))
+        steps = len(actions) * size
+        out[size] = (steps / statistics.median(gym_times), steps / statistics.median(sb3_times))
+        gym_env.close()
+        sb3_env.close()
+    return out
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
@@ -189,6 +227,7 @@ def main() -> int:
             for name, env in poles.items():
                 pole_times[name].append(time_cartpole(name, env, pole_actions))
     single = {task: single_env_rows(task, repeats) for task in tasks}
+    sb3 = {task: sb3_rows(task, sorted({SB3_TRAINING_ENVS, n}), repeats) for task in tasks}
     results["kernel"] = kernel_isa
 
     def rate(task: str, side: str, threads: int) -> float:
@@ -233,6 +272,19 @@ def main() -> int:
         lines.append(f"| {TASK_IDS[task]} | {env_us:.2f} | {sim_us:.2f} | {env_us / sim_us:.2f} |")
         results["tasks"][task]["single_env_us"] = env_us
         results["tasks"][task]["simulator_n1_us"] = sim_us
+    lines += [
+        "",
+        "stable-baselines3's `WiseVecEnv` (what `training/train.py` steps) against `WiseVectorEnv` "
+        "on the same episodes, 2 threads, env-steps per second:",
+        "",
+        "| task | N | WiseVectorEnv | WiseVecEnv (SB3) | WiseVecEnv / WiseVectorEnv |",
+        "|---|---|---|---|---|",
+    ]
+    for task, by_n in sb3.items():
+        for size, (gym_rate, sb3_rate) in by_n.items():
+            cells = [TASK_IDS[task], str(size), f"{gym_rate:,.0f}", f"{sb3_rate:,.0f}"]
+            lines.append("| " + " | ".join(cells + [f"{sb3_rate / gym_rate:.2f}"]) + " |")
+            results["tasks"][task][f"sb3_n{size}"] = {"gymnasium": gym_rate, "sb3": sb3_rate}
     table = "\n".join(lines)
     print(table)
     if args.markdown:
