@@ -14,8 +14,8 @@
 # Results (256 episodes, seeds 10000+, `scripts/multiseed.py`, benchmarks/multiseed_takeoff_v1.md):
 #   seeds 0, 1, 3, 4: 100 / 100 / 100 / 96.9 % success, 35.1-37.4 s to success (the PID: 99.6 %,
 #   48.8 s); seed 2: 0 % (it runs through the hump and skims at 44 m/s nose down, never rotating).
-#   IQM over the 5 seeds 99.0 % [32.3, 100]. 24 M steps: about 11 min alone on this 2-core
-#   machine (38 k steps/s); 1117-1514 s here with two or three runs sharing the cores.
+#   IQM over the 5 seeds 99.0 % [32.3, 100]. 24 M steps: about 12 min alone on this 2-core
+#   machine (724 s for a run of the same size); 1117-1514 s here with two or three sharing it.
 # With gamma 0.99 (this file before): 83 / 0 / 100 / 0 / 0 % over seeds 0-4
 # (benchmarks/curriculum_takeoff_v1.md).
 # Each stage's `start` replaces fields of the task file's [start] (`WiseVecEnv.set_start`);
