@@ -539,7 +539,7 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
                 f"invalid argument `actions`: expected shape ({self.num_envs}, 2), got {a.shape}"
             )
         out = self._batch.step(a)
-        # The core's arrays are new at every call: handed out as they are.
+        # The core never writes into arrays it handed out that are still held: pass them on as they are.
         obs, rewards = out["obs"], out["reward"]
         terminated, truncated = out["terminated"], out["truncated"]
         infos = self._infos(out, terminated | truncated)
@@ -583,7 +583,7 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
         stepped = (
             ~out["reset"] if self.autoreset_mode == AutoresetMode.NEXT_STEP else np.ones(self.num_envs, bool)
         )
-        # The core's arrays are the step's own (new at every call): the terms go out as views of
+        # The core never writes again into arrays still held, so the terms go out as views of
         # them (a column per term), the masks as rows of one new array.
         nt = len(self._term_keys)
         terms = out["terms"]

@@ -47,7 +47,7 @@ class _InfoKeys:
 
 
 class _StepArrays:
-    """The arrays of one step (the core's, new at every call: nothing to copy)."""
+    """The arrays of one step (the core's, never written again while held: nothing to copy)."""
 
     def __init__(self, out: dict[str, np.ndarray], dones: np.ndarray, keys: _InfoKeys) -> None:
         self.keys = keys

@@ -294,7 +294,8 @@ impl TaskBatch {
 
     /// Reset the selected episodes (all if `mask` is None). `seeds`, if given, is one entry
     /// per craft: an integer in [0, 2**64) gives that craft a stream of its own seed, None
-    /// lets it continue on its stream. Returns the outputs (a dict of new arrays).
+    /// lets it continue on its stream. Returns the outputs (a dict of arrays that are the
+    /// caller's to keep).
     #[pyo3(signature = (seeds = None, mask = None))]
     fn reset<'py>(
         &self,
@@ -354,7 +355,8 @@ impl TaskBatch {
     }
 
     /// One control step under `actions` (N, 2) in [−1, 1] (float32 or float64; clipped).
-    /// Returns the outputs (a dict of new arrays). Ctrl-C stops a long step with nothing changed.
+    /// Returns the outputs (a dict of arrays that are the caller's to keep). Ctrl-C stops a
+    /// long step with nothing changed.
     fn step<'py>(&self, py: Python<'py>, actions: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
         let mut batch = lock(&self.batch, CLASS)?;
         let n = self.num_envs;
