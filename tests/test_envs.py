@@ -244,6 +244,55 @@ def test_task_batch_reuses_only_the_arrays_nobody_holds() -> None:
     assert not np.array_equal(batch.step(a)["obs"][:, :4], kept)
 
 
+def test_sb3_infos_are_reused_only_when_nobody_holds_them(tmp_path: Path, monkeypatch) -> None:
+    """WiseVecEnv hands out the info objects of an earlier step again once nobody holds them,
+    with nothing a wrapper wrote into them; a held info (alone or in its list) keeps its
+    entries and is never handed out again."""
+    import copy
+    import pickle
+
+    import wise_gym.sb3
+
+    made = []  # the steps' sets of info objects made anew
+    real_init = wise_gym.sb3._Generation.__init__
+
+    def counted_init(self, n: int) -> None:
+        made.append(n)
+        real_init(self, n)
+
+    monkeypatch.setattr(wise_gym.sb3._Generation, "__init__", counted_init)
+    task = short_task(tmp_path, "ground_effect", 1.0)  # episodes end every 20 steps
+    n = 4
+    env = WiseVecEnv(num_envs=n, task=task)
+    env.seed(0)
+    env.reset()
+    a = np.zeros((n, 2), np.float32)
+    env.step(a)  # the infos are dropped at once
+    infos = env.step(a)[3]
+    assert len(made) == 1  # so the first step's objects came back
+    infos[0]["episode"] = {"r": 1.0}  # as VecMonitor's copy or VecNormalize would write
+    del infos[1]["reward_shaping"]
+    kept = infos[2]  # one info held alone keeps its generation out of use
+    kept_entries = kept.copy()
+    del infos
+    ends = 0
+    for _ in range(45):  # across episode ends, where the infos gain the episode's summary
+        step_infos = env.step(a)[3]  # held until the next step returns, as SB3's loop holds them
+        assert all(info is not kept for info in step_infos)
+        assert all("episode" not in info and "reward_shaping" in info for info in step_infos)
+        for info in step_infos:
+            if "terminal_observation" in info:
+                ends += 1
+                assert set(info) >= {"is_success", "reason", "TimeLimit.truncated"}
+    assert ends >= n
+    assert kept.copy() == kept_entries
+    # One set of objects kept by `kept`, and two taking turns (one held by `step_infos`).
+    assert len(made) == 3
+    # Copies and pickles are the plain dict of the entries.
+    assert copy.deepcopy(kept) == kept_entries and type(copy.deepcopy(kept)) is dict
+    assert pickle.loads(pickle.dumps(kept)) == kept_entries
+
+
 # -- wrappers and training ------------------------------------------------------------------------
 
 

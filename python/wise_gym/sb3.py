@@ -8,6 +8,7 @@ returns observations only (infos in ``reset_infos``), same-step autoreset, each 
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Iterable, Iterator, MutableMapping, Sequence
 from typing import Any
 
@@ -88,27 +89,27 @@ class _Info(MutableMapping):
     set by wrappers (``episode`` by ``VecMonitor``, a normalised ``terminal_observation`` by
     ``VecNormalize``) are kept as given."""
 
-    __slots__ = ("_step", "_i", "_set", "_deleted")
+    __slots__ = ("_gen", "_i", "_set", "_deleted")
 
-    def __init__(self, step: _StepArrays, i: int) -> None:
-        self._step, self._i = step, i
+    def __init__(self, gen: _Generation, i: int) -> None:
+        self._gen, self._i = gen, i
         self._set: dict[str, Any] | None = None
         self._deleted: set[str] | None = None
 
     def _base(self) -> frozenset[str]:
-        k = self._step.keys
-        return k.ended_set if self._step.dones[self._i] else k.running_set
+        step = self._gen.step
+        return step.keys.ended_set if step.dones[self._i] else step.keys.running_set
 
     def _base_keys(self) -> list[str]:
-        k = self._step.keys
-        return k.ended if self._step.dones[self._i] else k.running
+        step = self._gen.step
+        return step.keys.ended if step.dones[self._i] else step.keys.running
 
     def get(self, key: str, default: Any = None) -> Any:
         if self._set is not None and key in self._set:
             return self._set[key]
         if key not in self._base() or (self._deleted is not None and key in self._deleted):
             return default
-        return self._step.value(self._i, key)
+        return self._gen.step.value(self._i, key)
 
     def __getitem__(self, key: str) -> Any:
         missing = _MISSING
@@ -122,6 +123,7 @@ class _Info(MutableMapping):
             self._deleted.discard(key)
         if self._set is None:
             self._set = {}
+            self._gen.written.append(self)
         self._set[key] = value
 
     def __delitem__(self, key: str) -> None:
@@ -131,6 +133,7 @@ class _Info(MutableMapping):
             self._set.pop(key, None)
         if self._deleted is None:
             self._deleted = set()
+            self._gen.written.append(self)
         self._deleted.add(key)
 
     def __iter__(self) -> Iterator[str]:
@@ -149,11 +152,82 @@ class _Info(MutableMapping):
         """A plain dict of every entry."""
         return dict(self.items())
 
+    def __reduce__(self) -> tuple[type, tuple[dict[str, Any]]]:
+        # Pickled and deep-copied as the plain dict of its entries, not with its generation.
+        return (dict, (self.copy(),))
+
     def __repr__(self) -> str:
         return repr(self.copy())
 
 
 _MISSING = object()
+
+
+class _Generation:
+    """The N infos of one step, as handed out, and the step they read from."""
+
+    __slots__ = ("step", "infos", "written", "unheld")
+
+    def __init__(self, n: int) -> None:
+        self.step: _StepArrays | None = None
+        self.infos = [_Info(self, i) for i in range(n)]
+        #: Infos a wrapper wrote a key into or deleted one from.
+        self.written: list[_Info] = []
+        #: The reference count of an info that only this generation holds.
+        self.unheld = max(map(sys.getrefcount, self.infos), default=0)
+
+    def held(self) -> bool:
+        """Whether anything outside holds one of its infos (a list of them, or one alone)."""
+        return max(map(sys.getrefcount, self.infos), default=0) > self.unheld
+
+    def renew(self, step: _StepArrays) -> list[_Info]:
+        """Its infos, now reading from ``step`` with nothing a wrapper wrote, in a new list."""
+        for info in self.written:
+            info._set = info._deleted = None
+        self.written.clear()
+        self.step = step
+        return list(self.infos)
+
+
+class _InfoPool:
+    """Per-craft info objects reused from step to step, never while anyone holds one.
+
+    Making N objects costs more than the step of N craft in flight, and SB3 reads a few keys
+    of a few infos per step: so the infos of a step are those of an earlier one whose infos
+    nobody holds any more (checked by reference count, as the core's output arrays are), made
+    to read from the new step's arrays. A held info (or list of them) is never touched: when
+    every generation is held, a new one takes the place of the oldest, which stays its holder's.
+    """
+
+    GENERATIONS = 3
+
+    def __init__(self, n: int) -> None:
+        self.n = n
+        self.generations: list[_Generation] = []
+        self.free: int | None = None
+
+    def release(self) -> None:
+        """Before a step: let go of the arrays of the generations nobody holds, so that the core
+        can write the step into them, and keep the first of them for ``infos``."""
+        self.free = None
+        for k, gen in enumerate(self.generations):
+            if not gen.held():
+                gen.step = None
+                if self.free is None:
+                    self.free = k
+
+    def infos(self, step: _StepArrays) -> list[_Info]:
+        """The infos of ``step``: a free generation's (see ``release``), or a new one."""
+        gens = self.generations
+        if self.free is None:
+            if len(gens) == self.GENERATIONS:
+                gens.pop(0)
+            gen = _Generation(self.n)
+        else:
+            gen = gens.pop(self.free)
+            self.free = None
+        gens.append(gen)  # the one in use goes last, so the oldest is the first to go
+        return gen.renew(step)
 
 
 class WiseVecEnv(VecEnv):
@@ -200,6 +274,7 @@ class WiseVecEnv(VecEnv):
         self.render_craft = int(render_craft)
         self._actions: np.ndarray | None = None
         self._keys = _InfoKeys(self._batch.term_names, self._batch.episode_names)
+        self._info_pool = _InfoPool(num_envs)
         self._rng = np.random.default_rng()
         self._seeded = False
         self.metadata = {
@@ -243,12 +318,12 @@ class WiseVecEnv(VecEnv):
             raise RuntimeError("step_wait() called without step_async()")
         # Taken before stepping: actions of a step that fails are not reused by the next one.
         actions, self._actions = self._actions, None
+        self._info_pool.release()
         out = self._batch.step(actions)
         dones = out["terminated"] | out["truncated"]
-        # One copy of the step's arrays, shared by every craft's info, which reads its entries
-        # from them only when asked (SB3 reads a few keys of a few infos per step).
-        step = _StepArrays(out, dones, self._keys)
-        infos = [_Info(step, i) for i in range(self.num_envs)]
+        # The step's arrays, shared by every craft's info, which reads its entries from them
+        # only when asked (SB3 reads a few keys of a few infos per step).
+        infos = self._info_pool.infos(_StepArrays(out, dones, self._keys))
         for i in np.flatnonzero(dones):
             self.reset_infos[i] = {}
         if self._view is not None:
