@@ -1,5 +1,6 @@
-//! `TaskBatch::write_rows`: the outputs written into flat buffers are the outputs, row for row,
-//! the same on one thread and on several, and a buffer of the wrong size is refused by name.
+//! `TaskBatch::write_rows` and `TaskBatch::step_into`: the outputs written into flat buffers are
+//! the outputs, row for row, the same on one thread and on several, whether written after the step
+//! or in its own pass, and a buffer of the wrong size is refused by name.
 
 use std::sync::Arc;
 
@@ -88,6 +89,10 @@ impl Buffers {
 }
 
 fn batch(n: usize, threads: usize, serial_below: usize) -> TaskBatch {
+    batch_in(n, threads, serial_below, AutoReset::SameStep)
+}
+
+fn batch_in(n: usize, threads: usize, serial_below: usize, mode: AutoReset) -> TaskBatch {
     let craft = Arc::new(Craft::load("wise18").unwrap());
     let model = Model::new(craft, Environment::default(), HydroMethod::Planing);
     let config = BatchConfig {
@@ -99,7 +104,7 @@ fn batch(n: usize, threads: usize, serial_below: usize) -> TaskBatch {
     let mut cfg = TaskConfig::load("ground_effect").unwrap();
     // Short episodes, so that some craft end and reset within the steps below.
     cfg.time_limit_s = 0.5;
-    let mut b = TaskBatch::new(model, cfg, config, AutoReset::SameStep).unwrap();
+    let mut b = TaskBatch::new(model, cfg, config, mode).unwrap();
     b.set_serial_below(serial_below);
     b.reset(None, None).unwrap();
     b
@@ -158,4 +163,43 @@ fn a_buffer_of_the_wrong_size_is_refused_by_name() {
         other => panic!("expected InvalidArgument, got {other:?}"),
     }
     assert_eq!(buffers.bits(), before.bits(), "nothing written");
+}
+
+#[test]
+fn rows_written_in_the_step_are_those_written_after_it() {
+    // 300 craft on 3 threads: several blocks, each writing its own part; both autoreset modes
+    // (with NEXT_STEP, a craft that resets instead of stepping is written too).
+    let n = 300;
+    for mode in [AutoReset::SameStep, AutoReset::NextStep] {
+        for threads in [1, 3] {
+            let mut after = batch_in(n, threads, 1, mode);
+            let mut fused = batch_in(n, threads, 1, mode);
+            let mut resets = 0;
+            for step in 0..14 {
+                let actions: Vec<[f64; 2]> = (0..n).map(|i| [((i + step) % 7) as f64 / 3.0 - 1.0, -0.2]).collect();
+                after.step(&actions).unwrap();
+                let mut a = Buffers::new(n);
+                after.write_rows(a.rows()).unwrap();
+                let mut b = Buffers::new(n);
+                fused.step_into(&actions, Some(b.rows()), None).unwrap();
+                assert_eq!(a.bits(), b.bits(), "{mode:?}, {threads} threads, step {step}");
+                resets += a.reset.iter().filter(|&&r| r).count();
+            }
+            assert!(resets > 0, "some episodes ended and reset");
+        }
+    }
+}
+
+#[test]
+fn a_step_into_a_buffer_of_the_wrong_size_steps_nothing() {
+    let mut b = batch(4, 2, 1);
+    // Compared as text: the unfinished episodes' summaries are NaN.
+    let before = format!("{:?}", b.snapshot(None).unwrap());
+    let mut buffers = Buffers::new(4);
+    buffers.obs.pop();
+    match b.step_into(&[[0.5, 0.0]; 4], Some(buffers.rows()), None) {
+        Err(WiseError::InvalidArgument { argument, .. }) => assert_eq!(argument, "obs"),
+        other => panic!("expected InvalidArgument, got {other:?}"),
+    }
+    assert_eq!(format!("{:?}", b.snapshot(None).unwrap()), before, "nothing stepped");
 }

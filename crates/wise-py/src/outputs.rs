@@ -103,6 +103,17 @@ impl OutputPool {
     /// Write the outputs of `batch`'s last reset or step into a set no one else holds, and
     /// its states into `states`; return the set's arrays as a dict.
     pub fn publish<'py>(&self, py: Python<'py>, batch: &CoreBatch, states: &mut [f64]) -> PyResult<Bound<'py, PyDict>> {
+        self.publish_with(py, states, |rows| py.detach(|| batch.write_rows(rows)).py())
+    }
+
+    /// Let `work` write into the rows of a set no one else holds (and `states`), then return the
+    /// set's arrays as a dict; an error of `work` is returned as it is.
+    pub fn publish_with<'py>(
+        &self,
+        py: Python<'py>,
+        states: &mut [f64],
+        work: impl FnOnce(OutputRows<'_>) -> PyResult<()>,
+    ) -> PyResult<Bound<'py, PyDict>> {
         // Taken with the batch's own lock held, so never contended.
         let mut sets = self.sets.lock().unwrap_or_else(|p| p.into_inner());
         let at = match self.free(py, &sets)? {
@@ -118,7 +129,7 @@ impl OutputPool {
         };
         // The set in use goes last, so that the oldest is the first to go.
         let set = sets.remove(at);
-        let result = set.write(py, batch, states).and_then(|()| {
+        let result = set.with_rows(py, states, work).and_then(|()| {
             let d = PyDict::new(py);
             for (key, value) in set.items(py) {
                 d.set_item(key, value)?;
@@ -158,9 +169,13 @@ fn borrow(e: numpy::BorrowError) -> PyErr {
 }
 
 impl OutputSet {
-    /// Write `batch`'s outputs into this set and its states into `states`, in parallel on the
-    /// batch's pool with the GIL released.
-    fn write(&self, py: Python<'_>, batch: &CoreBatch, states: &mut [f64]) -> PyResult<()> {
+    /// Run `work` on this set's arrays and `states` as the rows of a batch's outputs.
+    fn with_rows(
+        &self,
+        py: Python<'_>,
+        states: &mut [f64],
+        work: impl FnOnce(OutputRows<'_>) -> PyResult<()>,
+    ) -> PyResult<()> {
         let mut obs = self.obs.bind(py).try_readwrite().map_err(borrow)?;
         let mut final_obs = self.final_obs.bind(py).try_readwrite().map_err(borrow)?;
         let mut reward = self.reward.bind(py).try_readwrite().map_err(borrow)?;
@@ -188,6 +203,6 @@ impl OutputSet {
             final_potential: final_potential.as_slice_mut().map_err(slice)?,
             states,
         };
-        py.detach(|| batch.write_rows(rows)).py()
+        work(rows)
     }
 }

@@ -376,10 +376,18 @@ impl TaskBatch {
             let a = arrays::matrix(actions, "actions", Some(n), 2)?;
             a.as_array().rows().into_iter().map(|r| [r[0], r[1]]).collect()
         };
+        // The outputs are written into the arrays returned in the step's own parallel pass.
         let b = &mut *batch;
-        let result = interruptible(py, |stop| b.step_interruptible(&acts, Some(stop)));
-        result?;
-        self.publish(py, &batch)
+        write_readonly(self.state.bind(py), |states| {
+            let out = self.outputs.publish_with(py, states, |rows| {
+                interruptible(py, |stop| b.step_into(&acts, Some(rows), Some(stop)))
+            });
+            if out.is_err() {
+                // Interrupted: the craft were put back, and so are the states Python sees.
+                b.engine().copy_states_to(states);
+            }
+            out
+        })?
     }
 
     /// The start distribution of every reset from now on, explicit and automatic (a curriculum):

@@ -191,8 +191,8 @@ type Parts<'a, T, I> = (
 );
 
 /// What the parallel iteration over blocks yields: block number, ((((states, fault flags),
-/// streams), weather), variations), (extras, inputs).
-type BlockParts<'a, T, I> = (
+/// streams), weather), variations), ((extras, inputs), the block's part of the sink).
+type BlockParts<'a, T, I, S> = (
     usize,
     (
         (
@@ -202,9 +202,35 @@ type BlockParts<'a, T, I> = (
             ),
             &'a mut [Variation],
         ),
-        (&'a mut [T], &'a [I]),
+        ((&'a mut [T], &'a [I]), S),
     ),
 );
+
+/// Where a staged step writes each craft's results as it finishes it, inside the same
+/// parallel pass: split by craft, so that each block of craft writes its own part. `()` is
+/// no sink; `Some(rows)` a sink, `None` none.
+pub trait Sink: Send + Sized {
+    /// The part of the first `craft` craft, and the rest.
+    fn split_at(self, craft: usize) -> (Self, Self);
+}
+
+impl Sink for () {
+    fn split_at(self, _craft: usize) -> ((), ()) {
+        ((), ())
+    }
+}
+
+impl<S: Sink> Sink for Option<S> {
+    fn split_at(self, craft: usize) -> (Self, Self) {
+        match self {
+            Some(s) => {
+                let (a, b) = s.split_at(craft);
+                (Some(a), Some(b))
+            }
+            None => (None, None),
+        }
+    }
+}
 
 /// A block of consecutive craft of the engine, lent to the work of a staged step.
 struct Block<'a> {
@@ -738,25 +764,33 @@ impl BatchEngine {
     /// over its step or `None` for no step (a craft reset instead); then the engine advances the
     /// craft with commands, those in free flight over calm water four at a time through the
     /// flight kernel and the rest one by one through the scalar path ([`CraftMut::advance`]);
-    /// then `finish` each craft that was advanced. Which path a craft takes depends on its own
-    /// state only, so the results do not depend on the threads, the batch or the blocks.
-    pub fn for_each_craft_staged<T, I, P, F>(
+    /// then `finish` each craft that was advanced; then `emit` every craft of the block into
+    /// the block's part of `sink` (`emit(part, k, extra, state)` for its k-th craft), so that
+    /// the results are written out in the same parallel pass. Which path a craft takes depends
+    /// on its own state only, so the results do not depend on the threads, the batch or the
+    /// blocks. An interrupted call may have written parts of `sink`.
+    #[allow(clippy::too_many_arguments)]
+    pub fn for_each_craft_staged<T, I, S, P, F, E>(
         &mut self,
         extra: &mut [T],
         inputs: &[I],
+        sink: S,
         prepare: P,
         finish: F,
+        emit: E,
         interrupt: Option<Interrupt<'_>>,
     ) -> Result<()>
     where
         T: Send + Clone,
         I: Sync,
+        S: Sink,
         P: Fn(CraftMut<'_>, &mut T, &I) -> Option<Controls> + Sync + Send,
         F: Fn(CraftMut<'_>, &mut T, &I) + Sync + Send,
+        E: Fn(&mut S, usize, &T, &StateVector) + Sync + Send,
     {
         let n = self.len();
         assert!(extra.len() == n && inputs.len() == n, "one entry per craft");
-        let work = |b: &mut Block<'_>, stepper: &Stepper<'_>, extra: &mut [T], inputs: &[I]| {
+        let work = |b: &mut Block<'_>, stepper: &Stepper<'_>, extra: &mut [T], inputs: &[I], part: &mut S| {
             let len = b.len();
             let mut controls = [None; CHUNK];
             for k in 0..len {
@@ -768,9 +802,15 @@ impl BatchEngine {
                     finish(b.craft(k), &mut extra[k], &inputs[k]);
                 }
             }
+            for (k, (x, state)) in extra.iter().zip(b.states.iter()).enumerate() {
+                emit(part, k, x, state);
+            }
         };
+        let mut rest = Some(sink);
         self.atomic(extra, interrupt, |e, start, end, x| {
-            e.for_blocks(start, end, x, &inputs[start..end], &work)
+            let (part, tail) = rest.take().expect("one part per range").split_at(end - start);
+            rest = Some(tail);
+            e.for_blocks(start, end, x, &inputs[start..end], part, &work)
         })
     }
 
@@ -821,16 +861,27 @@ impl BatchEngine {
     /// Run `work` on the craft `start..end` in blocks of consecutive craft ([`block_len`]), in
     /// parallel on the engine's pool (serially below [`BatchEngine::serial_below`] craft), with
     /// the blocks' entries of `extra` and `inputs` (`extra` and `inputs` are the range's).
-    fn for_blocks<T, I, W>(&mut self, start: usize, end: usize, extra: &mut [T], inputs: &[I], work: &W)
+    fn for_blocks<T, I, S, W>(&mut self, start: usize, end: usize, extra: &mut [T], inputs: &[I], sink: S, work: &W)
     where
         T: Send,
         I: Sync,
-        W: Fn(&mut Block<'_>, &Stepper<'_>, &mut [T], &[I]) + Sync + Send,
+        S: Sink,
+        W: Fn(&mut Block<'_>, &Stepper<'_>, &mut [T], &[I], &mut S) + Sync + Send,
     {
         let n = end - start;
         let threads = self.pool.current_num_threads();
         let serial = n < self.serial_below;
         let len = if serial { CHUNK } else { block_len(n, threads) };
+        // The sink's part of each block, split off the front.
+        let mut parts = Vec::with_capacity(n.div_ceil(len));
+        let mut rest = sink;
+        let mut at = 0;
+        while at < n {
+            let (part, tail) = rest.split_at(len.min(n - at));
+            parts.push(part);
+            rest = tail;
+            at += len;
+        }
         let stepper = Stepper {
             model: &self.model,
             kernel: self.kernel.as_ref().filter(|_| self.use_kernel),
@@ -844,19 +895,25 @@ impl BatchEngine {
         let rngs = &mut self.rngs[start..end];
         let weather = &mut self.weather[start..end];
         let variations = &mut self.variations[start..end];
-        let one = |(i, (((((states, faulted), rngs), weather), variations), (extra, inputs))): BlockParts<'_, T, I>| {
-            let mut block = Block {
-                first: start + i * len,
-                states,
-                faulted,
-                rngs,
-                weather,
-                variations,
-                weather_config,
-                randomize,
+        let one =
+            |(i, (((((states, faulted), rngs), weather), variations), ((extra, inputs), mut part))): BlockParts<
+                '_,
+                T,
+                I,
+                S,
+            >| {
+                let mut block = Block {
+                    first: start + i * len,
+                    states,
+                    faulted,
+                    rngs,
+                    weather,
+                    variations,
+                    weather_config,
+                    randomize,
+                };
+                work(&mut block, &stepper, extra, inputs, &mut part)
             };
-            work(&mut block, &stepper, extra, inputs)
-        };
         if serial {
             states
                 .chunks_mut(len)
@@ -864,7 +921,7 @@ impl BatchEngine {
                 .zip(rngs.chunks_mut(len))
                 .zip(weather.chunks_mut(len))
                 .zip(variations.chunks_mut(len))
-                .zip(extra.chunks_mut(len).zip(inputs.chunks(len)))
+                .zip(extra.chunks_mut(len).zip(inputs.chunks(len)).zip(parts))
                 .enumerate()
                 .for_each(one);
         } else {
@@ -875,7 +932,7 @@ impl BatchEngine {
                     .zip(rngs.par_chunks_mut(len))
                     .zip(weather.par_chunks_mut(len))
                     .zip(variations.par_chunks_mut(len))
-                    .zip(extra.par_chunks_mut(len).zip(inputs.par_chunks(len)))
+                    .zip(extra.par_chunks_mut(len).zip(inputs.par_chunks(len)).zip(parts))
                     .enumerate()
                     .for_each(one);
             });
@@ -945,7 +1002,15 @@ impl BatchEngine {
     pub fn step_interruptible(&mut self, controls: &[Controls], interrupt: Option<Interrupt<'_>>) -> Result<()> {
         check_controls(controls, self.len())?;
         let mut none = vec![(); self.len()];
-        self.for_each_craft_staged(&mut none, controls, |_, _, u| Some(*u), |_, _, _| {}, interrupt)
+        self.for_each_craft_staged(
+            &mut none,
+            controls,
+            (),
+            |_, _, u| Some(*u),
+            |_, _, _| {},
+            |_, _, _, _| {},
+            interrupt,
+        )
     }
 
     /// An open-loop rollout from the current states: `controls` holds `steps × num_craft`
@@ -1012,21 +1077,24 @@ impl BatchEngine {
             let idx: Vec<usize> = (0..n).collect();
             // Each block of craft runs the chunk's steps together (the kernel needs the block's
             // flying craft side by side at each step).
-            let work =
-                |b: &mut Block<'_>, stepper: &Stepper<'_>, hist: &mut [&mut [[f64; STATE_DIM]]], idx: &[usize]| {
-                    let m = b.len();
-                    for k in 0..len {
-                        let mut c = [None; CHUNK];
-                        for (cj, &i) in c.iter_mut().zip(idx) {
-                            *cj = Some(controls[(k0 + k) * n + i]);
-                        }
-                        stepper.advance(b, &c[..m]);
-                        for (row, s) in hist.iter_mut().zip(b.states.iter()) {
-                            row[k].copy_from_slice(s.as_slice());
-                        }
+            let work = |b: &mut Block<'_>,
+                        stepper: &Stepper<'_>,
+                        hist: &mut [&mut [[f64; STATE_DIM]]],
+                        idx: &[usize],
+                        _: &mut ()| {
+                let m = b.len();
+                for k in 0..len {
+                    let mut c = [None; CHUNK];
+                    for (cj, &i) in c.iter_mut().zip(idx) {
+                        *cj = Some(controls[(k0 + k) * n + i]);
                     }
-                };
-            self.for_blocks(0, n, &mut rows, &idx, &work);
+                    stepper.advance(b, &c[..m]);
+                    for (row, s) in hist.iter_mut().zip(b.states.iter()) {
+                        row[k].copy_from_slice(s.as_slice());
+                    }
+                }
+            };
+            self.for_blocks(0, n, &mut rows, &idx, (), &work);
             for k in 0..len {
                 let step_rows = &mut out[(k0 + k + 1) * n * STATE_DIM..(k0 + k + 2) * n * STATE_DIM];
                 for (i, dst) in step_rows.chunks_exact_mut(STATE_DIM).enumerate() {

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 use super::config::{StartConfig, TaskConfig};
 use super::episode::{Episode, Reason, EPISODE_NAMES, TERM_NAMES};
 use super::observation::{physical_in, scaled, OBS_DIM};
+use super::rows::OutputRows;
 use super::sensors::{Instruments, SENSED};
 use crate::batch::{craft_rng, BatchConfig, BatchEngine, CraftMut, EngineSnapshot, Interrupt};
 use crate::dynamics::Model;
@@ -363,7 +364,24 @@ impl TaskBatch {
     /// [`TaskBatch::step`], asking `interrupt` between blocks of a long step: the step
     /// happens for every craft or, interrupted, for none.
     pub fn step_interruptible(&mut self, actions: &[[f64; 2]], interrupt: Option<Interrupt<'_>>) -> Result<()> {
+        self.step_into(actions, None, interrupt)
+    }
+
+    /// [`TaskBatch::step_interruptible`], writing the step's outputs and states into `rows`
+    /// (as [`TaskBatch::write_rows`] would after it) in the step's own parallel pass, each craft
+    /// as it is finished. `InvalidArgument` naming the buffer if one holds the wrong number of
+    /// values (then nothing is stepped). Interrupted, the craft are put back and `rows` may be
+    /// partly written.
+    pub fn step_into(
+        &mut self,
+        actions: &[[f64; 2]],
+        rows: Option<OutputRows<'_>>,
+        interrupt: Option<Interrupt<'_>>,
+    ) -> Result<()> {
         let n = self.len();
+        if let Some(rows) = &rows {
+            rows.check(n)?;
+        }
         if actions.len() != n {
             return Err(WiseError::argument(
                 "actions",
@@ -453,8 +471,13 @@ impl TaskBatch {
                 }
             }
         };
+        let emit = |rows: &mut Option<OutputRows<'_>>, k: usize, tc: &TaskCraft, state: &StateVector| {
+            if let Some(rows) = rows {
+                rows.fill_one(k, &tc.out, state);
+            }
+        };
         self.engine
-            .for_each_craft_staged(&mut self.crafts, actions, prepare, finish, interrupt)
+            .for_each_craft_staged(&mut self.crafts, actions, rows, prepare, finish, emit, interrupt)
     }
 
     /// The physics, random streams and episodes of the craft `craft` (all if `None`).

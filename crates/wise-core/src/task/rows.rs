@@ -4,8 +4,9 @@
 use super::batch::{CraftOutput, TaskBatch};
 use super::episode::{EPISODE_NAMES, TERM_NAMES};
 use super::observation::OBS_DIM;
+use crate::batch::Sink;
 use crate::error::{Result, WiseError};
-use crate::state::STATE_DIM;
+use crate::state::{StateVector, STATE_DIM};
 
 /// Destination of [`TaskBatch::write_rows`]: for N craft, N rows in each buffer (row-major),
 /// in [`CraftOutput`]'s units and orders; `states` takes the physical states.
@@ -40,7 +41,7 @@ pub struct OutputRows<'a> {
 
 impl<'a> OutputRows<'a> {
     /// Check that every buffer holds `n` rows; the error names the buffer.
-    fn check(&self, n: usize) -> Result<()> {
+    pub(super) fn check(&self, n: usize) -> Result<()> {
         let sizes = [
             ("obs", self.obs.len(), OBS_DIM),
             ("final_obs", self.final_obs.len(), OBS_DIM),
@@ -118,25 +119,37 @@ impl<'a> OutputRows<'a> {
     }
 
     /// Write the rows of `outputs` and `states` (as many as this holds rows).
-    fn fill<'o>(self, outputs: impl Iterator<Item = &'o CraftOutput>, states: &[crate::state::StateVector]) {
-        let (nt, ne) = (TERM_NAMES.len(), EPISODE_NAMES.len());
+    fn fill<'o>(mut self, outputs: impl Iterator<Item = &'o CraftOutput>, states: &[StateVector]) {
         for (i, (o, s)) in outputs.zip(states).enumerate() {
-            for k in 0..OBS_DIM {
-                self.obs[i * OBS_DIM + k] = o.obs[k] as f32;
-                self.final_obs[i * OBS_DIM + k] = o.final_obs[k] as f32;
-            }
-            self.reward[i] = o.reward;
-            self.terminated[i] = o.terminated;
-            self.truncated[i] = o.truncated;
-            self.terms[i * nt..(i + 1) * nt].copy_from_slice(&o.terms);
-            self.reason[i] = o.reason;
-            self.success[i] = o.success;
-            self.episode[i * ne..(i + 1) * ne].copy_from_slice(&o.episode);
-            self.reset[i] = o.reset;
-            self.potential[i] = o.potential;
-            self.final_potential[i] = o.final_potential;
-            self.states[i * STATE_DIM..(i + 1) * STATE_DIM].copy_from_slice(s.as_slice());
+            self.fill_one(i, o, s);
         }
+    }
+
+    /// Write row `i` from `o` and `s`.
+    #[inline]
+    pub(super) fn fill_one(&mut self, i: usize, o: &CraftOutput, s: &StateVector) {
+        let (nt, ne) = (TERM_NAMES.len(), EPISODE_NAMES.len());
+        for k in 0..OBS_DIM {
+            self.obs[i * OBS_DIM + k] = o.obs[k] as f32;
+            self.final_obs[i * OBS_DIM + k] = o.final_obs[k] as f32;
+        }
+        self.reward[i] = o.reward;
+        self.terminated[i] = o.terminated;
+        self.truncated[i] = o.truncated;
+        self.terms[i * nt..(i + 1) * nt].copy_from_slice(&o.terms);
+        self.reason[i] = o.reason;
+        self.success[i] = o.success;
+        self.episode[i * ne..(i + 1) * ne].copy_from_slice(&o.episode);
+        self.reset[i] = o.reset;
+        self.potential[i] = o.potential;
+        self.final_potential[i] = o.final_potential;
+        self.states[i * STATE_DIM..(i + 1) * STATE_DIM].copy_from_slice(s.as_slice());
+    }
+}
+
+impl Sink for OutputRows<'_> {
+    fn split_at(self, craft: usize) -> (Self, Self) {
+        OutputRows::split_at(self, craft)
     }
 }
 
