@@ -11,6 +11,12 @@ scored by the harness on the evaluation suite (seeds 10 000+, never used in trai
 the success rate and the task's main error (ground effect: the RMS height error; take-off v0: the time
 to lift off; take-off v1: the time to a clean take-off, over the successful episodes). The intervals
 are over runs, so they say how much a result depends on the seed.
+
+With ``--population P`` each entry of ``--seeds`` is a trial of P runs trained on their own
+seeds (trial s: seeds s, s + n, ..., s + (P - 1) n, n the number of trials), of which the one
+that does best on the validation seeds (5000+, ``--validation-episodes`` episodes: success rate,
+then mean return) is the trial's result on the suite. The intervals are then over trials: how
+much the result of "train P runs and keep the best on validation" depends on the seeds.
 """
 
 from __future__ import annotations
@@ -24,7 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
-from wise_gym.benchmark import EVALUATION_SEED, evaluate
+from wise_gym.benchmark import EVALUATION_SEED, VALIDATION_SEED, evaluate
 
 ROOT = Path(__file__).resolve().parents[1]
 #: The task's main error: a field of the harness Score, and its label.
@@ -73,27 +79,53 @@ def main() -> int:
     p.add_argument("--episodes", type=int, default=256)
     p.add_argument("--timesteps", type=float, default=None, help="override the config's n_timesteps")
     p.add_argument("--retrain", action="store_true")
+    p.add_argument("--population", type=int, default=1, help="runs per trial, the best on validation kept")
+    p.add_argument("--validation-episodes", type=int, default=64)
     p.add_argument("--markdown", type=Path)
     p.add_argument("--json", type=Path)
     args = p.parse_args()
+    if args.population < 1:
+        p.error(f"--population: expected a number of runs >= 1, got {args.population}")
     key, label = MAIN_ERROR[args.task]
     runs = []
     walls: list[float] = []
-    for seed in args.seeds:
-        out = args.runs / args.task / f"seed{seed}"
-        if args.retrain or not (out / "model.zip").exists():
-            train(args.task, args.config, seed, out, args.timesteps)
-        score = evaluate(
-            args.task, str(out / "model.zip"), args.episodes, EVALUATION_SEED, name=f"seed {seed}"
-        )
+    trials = []
+    for trial, seed in enumerate(args.seeds):
+        members = [seed + j * len(args.seeds) for j in range(args.population)]
+        validation = []
+        for member in members:
+            out = args.runs / args.task / f"seed{member}"
+            if args.retrain or not (out / "model.zip").exists():
+                train(args.task, args.config, member, out, args.timesteps)
+            meta = out / "training.json"
+            walls.append(json.loads(meta.read_text())["wall_time_s"] if meta.exists() else math.nan)
+            if args.population > 1:
+                v = evaluate(args.task, str(out / "model.zip"), args.validation_episodes, VALIDATION_SEED)
+                validation.append(v)
+                print(f"seed {member}: validation success {v.success_rate:.1%}", flush=True)
+        chosen = seed
+        if validation:
+            ranked = [(v.success_rate, v.mean_return) for v in validation]
+            chosen = members[ranked.index(max(ranked))]
+        name = f"seed {chosen}" if args.population == 1 else f"trial {trial} (seed {chosen})"
+        model = str(args.runs / args.task / f"seed{chosen}" / "model.zip")
+        score = evaluate(args.task, model, args.episodes, EVALUATION_SEED, name=name)
         runs.append(score)
-        meta = out / "training.json"
-        walls.append(json.loads(meta.read_text())["wall_time_s"] if meta.exists() else math.nan)
-        print(f"seed {seed}: success {score.success_rate:.1%}, {label} {getattr(score, key):.3f}", flush=True)
+        trials.append(
+            {
+                "seeds": members,
+                "chosen": chosen,
+                "validation_success": [v.success_rate for v in validation],
+                "validation_return": [v.mean_return for v in validation],
+            }
+        )
+        print(f"{name}: success {score.success_rate:.1%}, {label} {getattr(score, key):.3f}", flush=True)
     success = np.array([s.success_rate for s in runs])
     error = np.array([getattr(s, key) for s in runs])
+    one = args.population == 1
+    who = f"{len(runs)} seeds" if one else f"{len(runs)} trials, best of {args.population} on validation"
     rows = [
-        f"| PPO, {len(runs)} seeds (IQM [95 % CI]) | "
+        f"| PPO, {who} (IQM [95 % CI]) | "
         + "{:.1%} [{:.1%}, {:.1%}]".format(*iqm_interval(success))
         + " | "
         + ("{:.3f} [{:.3f}, {:.3f}]".format(*iqm_interval(error)) if np.isfinite(error).all() else "-")
@@ -110,7 +142,7 @@ def main() -> int:
             f"{args.task}, {args.episodes} episodes per run (seeds {EVALUATION_SEED}+), "
             f"config `{args.config}`",
             "",
-            f"| controller | success | {label} | success range over seeds |",
+            f"| controller | success | {label} | success range over {'seeds' if one else 'trials'} |",
             "|---|---|---|---|",
             *rows,
             "",
@@ -118,6 +150,20 @@ def main() -> int:
             f"(range {np.nanmin(walls):.0f}–{np.nanmax(walls):.0f} s).",
         ]
     )
+    if args.population > 1:
+        lines = [
+            "",
+            f"Each trial trains {args.population} runs and keeps the best on {args.validation_episodes} "
+            f"validation episodes (seeds {VALIDATION_SEED}+):",
+            "",
+            "| trial | training seeds | validation success | kept | success on the suite |",
+            "|---|---|---|---|---|",
+        ]
+        for k, (t, r) in enumerate(zip(trials, runs, strict=True)):
+            val = " / ".join(f"{v:.1%}" for v in t["validation_success"])
+            seeds = ", ".join(str(m) for m in t["seeds"])
+            lines.append(f"| {k} | {seeds} | {val} | seed {t['chosen']} | {r.success_rate:.1%} |")
+        table += "\n" + "\n".join(lines)
     print(table)
     if args.markdown:
         args.markdown.write_text(table + "\n")
@@ -126,6 +172,7 @@ def main() -> int:
             json.dumps(
                 {
                     "runs": [s.row() for s in runs],
+                    "trials": trials,
                     "wall_time_s": walls,
                     "baselines": baselines,
                 },

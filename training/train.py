@@ -37,12 +37,12 @@ from stable_baselines3 import PPO, SAC
 from stable_baselines3.common.callbacks import BaseCallback, CallbackList, CheckpointCallback
 from stable_baselines3.common.vec_env import VecMonitor, VecNormalize
 
-from wise_gym.benchmark import evaluate
+from wise_gym.benchmark import VALIDATION_SEED, evaluate
 from wise_gym.policies import POLICIES
 from wise_gym.sb3 import WiseVecEnv
 
 ALGOS = {"ppo": PPO, "sac": SAC}
-TRAINING_EVAL_SEED = 5_000
+TRAINING_EVAL_SEED = VALIDATION_SEED
 
 
 def pick_torch_threads(policy_kwargs: dict, batch_size: int, candidates: int | None = None) -> int:

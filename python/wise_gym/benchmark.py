@@ -60,6 +60,8 @@ __all__ = [
 
 #: Suite seeds used by the README table (training never uses seeds at or above 10 000).
 EVALUATION_SEED = 10_000
+#: Validation seeds: training's periodic evaluation and the choice among runs (5000 .. 9999).
+VALIDATION_SEED = 5_000
 
 
 @dataclass
