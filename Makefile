@@ -61,7 +61,8 @@ train: build
 		--out models/WiSE-Landing-v0 --torch-threads 1
 
 ## scores: the README's harness table (256 episodes, seeds 10000+), then the learning results over
-## five training seeds (IQM with 95 % stratified-bootstrap intervals; runs kept in runs/multiseed*)
+## five training seeds (IQM with 95 % stratified-bootstrap intervals; runs kept in runs/multiseed*);
+## the take-off v1's curriculum as five trials of two runs, the better on validation kept (ten seeds)
 scores: build
 	$(PY) scripts/score_table.py --episodes 256 --markdown benchmarks/scores.md
 	$(PY) scripts/multiseed.py --task WiSE-GroundEffect-v0 --config training/configs/ppo.yml \
@@ -69,7 +70,7 @@ scores: build
 	$(PY) scripts/multiseed.py --task WiSE-TakeOff-v0 --config training/configs/ppo.yml \
 		--markdown benchmarks/multiseed_takeoff.md --json benchmarks/multiseed_takeoff.json --retrain
 	$(PY) scripts/multiseed.py --task WiSE-TakeOff-v1 --config training/configs/curriculum_v1.yml \
-		--runs runs/multiseed-curriculum \
+		--runs runs/multiseed-curriculum --population 2 \
 		--markdown benchmarks/multiseed_takeoff_v1.md --json benchmarks/multiseed_takeoff_v1.json --retrain
 	$(PY) scripts/multiseed.py --task WiSE-TakeOff-v1 --config training/configs/ppo.yml \
 		--markdown benchmarks/multiseed_takeoff_v1_plain.md --json benchmarks/multiseed_takeoff_v1_plain.json --retrain

@@ -22,6 +22,7 @@ much the result of "train P runs and keep the best on validation" depends on the
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 import subprocess
@@ -87,29 +88,34 @@ def main() -> int:
     if args.population < 1:
         p.error(f"--population: expected a number of runs >= 1, got {args.population}")
     key, label = MAIN_ERROR[args.task]
-    runs = []
+    every: list = []  # every run's score on the suite, in training-seed order
     walls: list[float] = []
+    runs = []  # each trial's result: its run, or the one of its runs kept on validation
     trials = []
     for trial, seed in enumerate(args.seeds):
         members = [seed + j * len(args.seeds) for j in range(args.population)]
-        validation = []
+        validation, scores = [], []
         for member in members:
             out = args.runs / args.task / f"seed{member}"
             if args.retrain or not (out / "model.zip").exists():
                 train(args.task, args.config, member, out, args.timesteps)
             meta = out / "training.json"
             walls.append(json.loads(meta.read_text())["wall_time_s"] if meta.exists() else math.nan)
+            model = str(out / "model.zip")
+            scores.append(evaluate(args.task, model, args.episodes, EVALUATION_SEED, name=f"seed {member}"))
+            print(f"seed {member}: success {scores[-1].success_rate:.1%}", flush=True)
             if args.population > 1:
-                v = evaluate(args.task, str(out / "model.zip"), args.validation_episodes, VALIDATION_SEED)
-                validation.append(v)
-                print(f"seed {member}: validation success {v.success_rate:.1%}", flush=True)
-        chosen = seed
+                validation.append(evaluate(args.task, model, args.validation_episodes, VALIDATION_SEED))
+                print(f"seed {member}: validation success {validation[-1].success_rate:.1%}", flush=True)
+        every += scores
+        best = 0
         if validation:
             ranked = [(v.success_rate, v.mean_return) for v in validation]
-            chosen = members[ranked.index(max(ranked))]
-        name = f"seed {chosen}" if args.population == 1 else f"trial {trial} (seed {chosen})"
-        model = str(args.runs / args.task / f"seed{chosen}" / "model.zip")
-        score = evaluate(args.task, model, args.episodes, EVALUATION_SEED, name=name)
+            best = ranked.index(max(ranked))
+        chosen = members[best]
+        score = scores[best]
+        if args.population > 1:
+            score = dataclasses.replace(score, controller=f"trial {trial} (seed {chosen})")
         runs.append(score)
         trials.append(
             {
@@ -117,20 +123,26 @@ def main() -> int:
                 "chosen": chosen,
                 "validation_success": [v.success_rate for v in validation],
                 "validation_return": [v.mean_return for v in validation],
+                "suite_success": [r.success_rate for r in scores],
             }
         )
-        print(f"{name}: success {score.success_rate:.1%}, {label} {getattr(score, key):.3f}", flush=True)
-    success = np.array([s.success_rate for s in runs])
-    error = np.array([getattr(s, key) for s in runs])
+        print(f"{score.controller}: success {score.success_rate:.1%}, {label} {getattr(score, key):.3f}")
+
+    def iqm_row(who: str, scores: list) -> str:
+        success = np.array([s.success_rate for s in scores])
+        error = np.array([getattr(s, key) for s in scores])
+        return (
+            f"| PPO, {who} (IQM [95 % CI]) | "
+            + "{:.1%} [{:.1%}, {:.1%}]".format(*iqm_interval(success))
+            + " | "
+            + ("{:.3f} [{:.3f}, {:.3f}]".format(*iqm_interval(error)) if np.isfinite(error).all() else "-")
+            + f" | {success.min():.1%} – {success.max():.1%} |"
+        )
+
     one = args.population == 1
-    who = f"{len(runs)} seeds" if one else f"{len(runs)} trials, best of {args.population} on validation"
-    rows = [
-        f"| PPO, {who} (IQM [95 % CI]) | "
-        + "{:.1%} [{:.1%}, {:.1%}]".format(*iqm_interval(success))
-        + " | "
-        + ("{:.3f} [{:.3f}, {:.3f}]".format(*iqm_interval(error)) if np.isfinite(error).all() else "-")
-        + f" | {success.min():.1%} – {success.max():.1%} |"
-    ]
+    rows = [iqm_row(f"{len(every)} seeds", every)]
+    if not one:
+        rows.append(iqm_row(f"{len(runs)} trials, best of {args.population} on validation", runs))
     baselines = {}
     for name in BASELINES[args.task]:
         s = evaluate(args.task, name, args.episodes, EVALUATION_SEED)
@@ -142,7 +154,7 @@ def main() -> int:
             f"{args.task}, {args.episodes} episodes per run (seeds {EVALUATION_SEED}+), "
             f"config `{args.config}`",
             "",
-            f"| controller | success | {label} | success range over {'seeds' if one else 'trials'} |",
+            f"| controller | success | {label} | success range over {'seeds' if one else 'runs, trials'} |",
             "|---|---|---|---|",
             *rows,
             "",
@@ -156,13 +168,14 @@ def main() -> int:
             f"Each trial trains {args.population} runs and keeps the best on {args.validation_episodes} "
             f"validation episodes (seeds {VALIDATION_SEED}+):",
             "",
-            "| trial | training seeds | validation success | kept | success on the suite |",
+            "| trial | training seeds | validation success | success on the suite | kept |",
             "|---|---|---|---|---|",
         ]
         for k, (t, r) in enumerate(zip(trials, runs, strict=True)):
             val = " / ".join(f"{v:.1%}" for v in t["validation_success"])
+            suite = " / ".join(f"{v:.1%}" for v in t["suite_success"])
             seeds = ", ".join(str(m) for m in t["seeds"])
-            lines.append(f"| {k} | {seeds} | {val} | seed {t['chosen']} | {r.success_rate:.1%} |")
+            lines.append(f"| {k} | {seeds} | {val} | {suite} | seed {t['chosen']}: {r.success_rate:.1%} |")
         table += "\n" + "\n".join(lines)
     print(table)
     if args.markdown:
@@ -172,6 +185,7 @@ def main() -> int:
             json.dumps(
                 {
                     "runs": [s.row() for s in runs],
+                    "every_run": [s.row() for s in every],
                     "trials": trials,
                     "wall_time_s": walls,
                     "baselines": baselines,

@@ -11,11 +11,17 @@
 # gamma 0.998 (a 25 s horizon) and GAE lambda 0.98: from the hump at ~19 m/s the lift-off is
 # 10-15 s away, beyond the 5 s horizon of gamma 0.99, so with 0.99 the seconds saved by running
 # through the hump and rotating were invisible and 3 of 5 training seeds settled on the water.
-# Results (256 episodes, seeds 10000+, `scripts/multiseed.py`, benchmarks/multiseed_takeoff_v1.md):
-#   seeds 0, 1, 3, 4: 100 / 100 / 100 / 96.9 % success, 35.1-37.4 s to success (the PID: 99.6 %,
-#   48.8 s); seed 2: 0 % (it runs through the hump and skims at 44 m/s nose down, never rotating).
-#   IQM over the 5 seeds 99.0 % [32.3, 100]. 24 M steps: about 12 min alone on this 2-core
-#   machine (724 s for a run of the same size); 1117-1514 s here with two or three sharing it.
+# Results (256 episodes, seeds 10000+, `scripts/multiseed.py --population 2`,
+# benchmarks/multiseed_takeoff_v1.md), ten training seeds:
+#   8 of 10 learn it: seeds 0, 1, 3, 6, 7, 8 100 %, seed 4 96.9 %, seed 9 78.9 %, 34.8-43.7 s to
+#   success (the PID: 99.6 %, 48.8 s); seeds 2 and 5: 0 % (seed 2 runs through the hump and skims
+#   at 44 m/s nose down, never rotating; seed 5 stays on the water). IQM over the 10 runs 96.0 %
+#   [49.5, 100].
+#   Two runs trained side by side, the better on 64 validation episodes (seeds 5000+) kept: 5 of 5
+#   such trials 96.9-100 %, IQM 100 % [97.9, 100]; validation never kept the worse run of a trial
+#   on the suite. 24 M steps: about 12 min alone on this 2-core machine (724 s), 11-12 min each for
+#   two at once (660 and 697 s), so a trial of two takes about 12 min; 991-1661 s here for the ten
+#   runs, trained with other work on the machine.
 # With gamma 0.99 (this file before): 83 / 0 / 100 / 0 / 0 % over seeds 0-4
 # (benchmarks/curriculum_takeoff_v1.md).
 # Each stage's `start` replaces fields of the task file's [start] (`WiseVecEnv.set_start`);
