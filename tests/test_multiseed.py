@@ -48,3 +48,37 @@ def test_the_script_trains_scores_and_reports_each_seed(tmp_path: Path) -> None:
     assert "Training wall time per run" in table
     # The two seeds are different runs (different policies): not a copy of one run.
     assert data["runs"][0] != data["runs"][1]
+
+
+def test_a_population_keeps_the_best_run_of_each_trial_on_validation(tmp_path: Path) -> None:
+    config = tmp_path / "tiny.yml"
+    config.write_text(
+        "WiSE-GroundEffect-v0:\n  n_envs: 16\n  n_timesteps: 2048\n  policy: MlpPolicy\n"
+        "  normalize: true\n  n_steps: 64\n  batch_size: 256\n  n_epochs: 1\n  eval_every: 2048\n"
+    )
+    out = tmp_path / "results.json"
+    cmd = [sys.executable, str(ROOT / "scripts/multiseed.py"), "--task", "WiSE-GroundEffect-v0"]
+    cmd += ["--config", str(config), "--seeds", "3", "--population", "2", "--runs", str(tmp_path / "runs")]
+    cmd += ["--episodes", "8", "--validation-episodes", "8", "--json", str(out)]
+    cmd += ["--markdown", str(tmp_path / "table.md")]
+    result = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr[-3000:]
+    data = json.loads(out.read_text())
+    (trial,) = data["trials"]
+    assert trial["seeds"] == [3, 4]  # trial s of n trials: seeds s, s + n
+    assert sorted(p.name for p in (tmp_path / "runs/WiSE-GroundEffect-v0").iterdir()) == ["seed3", "seed4"]
+    # Every run is scored on the suite; the kept one is the better on validation (success, then
+    # return), and the trial's result is its suite score.
+    assert [r["controller"] for r in data["every_run"]] == ["seed 3", "seed 4"]
+    scores = list(zip(trial["validation_success"], trial["validation_return"], strict=True))
+    best = scores.index(max(scores))
+    assert trial["chosen"] == trial["seeds"][best]
+    (kept,) = data["runs"]
+    assert kept["controller"] == f"trial 0 (seed {trial['chosen']})"
+    assert kept["success_rate"] == data["every_run"][best]["success_rate"] == trial["suite_success"][best]
+    assert kept["mean_return"] == data["every_run"][best]["mean_return"]
+    table = (tmp_path / "table.md").read_text()
+    assert "PPO, 2 seeds (IQM" in table and "PPO, 1 trials, best of 2 on validation (IQM" in table
+    assert "| 0 | 3, 4 |" in table
+    bad = subprocess.run([*cmd[:-2], "--population", "0"], cwd=ROOT, capture_output=True, text=True)
+    assert bad.returncode == 2 and "--population" in bad.stderr
