@@ -16,6 +16,23 @@ sys.path.insert(0, str(ROOT / "scripts"))
 from multiseed import iqm_interval  # noqa: E402
 
 
+def _command(tmp_path: Path) -> list[str]:
+    """The script on the ground-effect task with a tiny config (a few seconds a run)."""
+    config = tmp_path / "tiny.yml"
+    config.write_text(
+        "WiSE-GroundEffect-v0:\n  n_envs: 16\n  n_timesteps: 2048\n  policy: MlpPolicy\n"
+        "  normalize: true\n  n_steps: 64\n  batch_size: 256\n  n_epochs: 1\n  eval_every: 2048\n"
+    )
+    return [
+        sys.executable,
+        str(ROOT / "scripts/multiseed.py"),
+        "--task",
+        "WiSE-GroundEffect-v0",
+        "--config",
+        str(config),
+    ]
+
+
 def test_iqm_is_the_interquartile_mean_with_an_interval_around_it() -> None:
     values = np.array([0.1, 0.9, 0.3, 0.5, 0.4, 0.2, 0.8, 0.6])
     point, lo, hi = iqm_interval(values)
@@ -27,14 +44,8 @@ def test_iqm_is_the_interquartile_mean_with_an_interval_around_it() -> None:
 
 
 def test_the_script_trains_scores_and_reports_each_seed(tmp_path: Path) -> None:
-    config = tmp_path / "tiny.yml"
-    config.write_text(
-        "WiSE-GroundEffect-v0:\n  n_envs: 16\n  n_timesteps: 2048\n  policy: MlpPolicy\n"
-        "  normalize: true\n  n_steps: 64\n  batch_size: 256\n  n_epochs: 1\n  eval_every: 2048\n"
-    )
     out = tmp_path / "results.json"
-    cmd = [sys.executable, str(ROOT / "scripts/multiseed.py"), "--task", "WiSE-GroundEffect-v0"]
-    cmd += ["--config", str(config), "--seeds", "0", "1", "--runs", str(tmp_path / "runs")]
+    cmd = _command(tmp_path) + ["--seeds", "0", "1", "--runs", str(tmp_path / "runs")]
     cmd += ["--episodes", "8", "--json", str(out), "--markdown", str(tmp_path / "table.md")]
     result = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr[-3000:]
@@ -51,14 +62,8 @@ def test_the_script_trains_scores_and_reports_each_seed(tmp_path: Path) -> None:
 
 
 def test_a_population_keeps_the_best_run_of_each_trial_on_validation(tmp_path: Path) -> None:
-    config = tmp_path / "tiny.yml"
-    config.write_text(
-        "WiSE-GroundEffect-v0:\n  n_envs: 16\n  n_timesteps: 2048\n  policy: MlpPolicy\n"
-        "  normalize: true\n  n_steps: 64\n  batch_size: 256\n  n_epochs: 1\n  eval_every: 2048\n"
-    )
     out = tmp_path / "results.json"
-    cmd = [sys.executable, str(ROOT / "scripts/multiseed.py"), "--task", "WiSE-GroundEffect-v0"]
-    cmd += ["--config", str(config), "--seeds", "3", "--population", "2", "--runs", str(tmp_path / "runs")]
+    cmd = _command(tmp_path) + ["--seeds", "3", "--population", "2", "--runs", str(tmp_path / "runs")]
     cmd += ["--episodes", "8", "--validation-episodes", "8", "--json", str(out)]
     cmd += ["--markdown", str(tmp_path / "table.md")]
     result = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
