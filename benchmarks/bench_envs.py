@@ -7,7 +7,7 @@ step. The PID's actions are recorded once, closed loop, then every contender rep
 the same seeds, so all of them fly exactly the same episodes and only the stepping is timed:
 
 - ``WiseVectorEnv`` (one binding call per step for the whole batch), 1 and 2 threads, with the
-  SIMD flight kernel (the default: craft in free flight over calm water four at a time) and with
+  SIMD kernel (the default: calm craft of the file four at a time, in flight and on the water) and with
   every craft on the scalar reference path (``TaskBatch.set_kernel(False)``), side by side;
 - the pure-Rust task batch on the same actions (``cargo run --release --example task_replay``,
   no Python in the loop), 1 and 2 threads;
@@ -236,7 +236,7 @@ def main() -> int:
     pole_rates = {k: CARTPOLE_STEPS * n / statistics.median(v) for k, v in pole_times.items()}
     lines = [
         f"Episode mix (the PID from reset to each episode's end), N = {n}, env-steps per second, "
-        f"medians of {repeats} repeats; flight kernel on {kernel_isa}, and the scalar path "
+        f"medians of {repeats} repeats; SIMD kernel on {kernel_isa}, and the scalar path "
         "(`set_kernel(False)`) in the same run:",
         "",
         "| task | threads | WiseVectorEnv | WiseVectorEnv, scalar path | kernel / scalar | pure Rust "

@@ -5,7 +5,7 @@ What is checked:
 - the scripted take-off from Python is the Rust one: its history has the documented layout, its
   summary agrees with that history and with the ``takeoff`` command-line example (JSON and CSV,
   bitwise), and a ``Simulator`` fed its commands reproduces every recorded state bitwise on the
-  scalar path (within 1e-9 with the flight kernel);
+  scalar path (within 1e-9 through the SIMD kernel);
 - ``rollout`` is repeated ``step``, bitwise, in the serial and in the parallel path;
 - determinism: results do not depend on the thread count nor on the batch size, a craft's
   random stream is (seed, index), ``reseed`` restarts the streams, masked resets draw only for
@@ -14,7 +14,7 @@ What is checked:
   actuators, and ``linearize`` is the Jacobian of ``derivatives`` (and predicts the nonlinear
   response to small disturbances);
 - a craft whose state turns non-finite is flagged and held without touching the others;
-- the SIMD flight kernel agrees with the scalar path it can be switched to;
+- the SIMD kernel agrees with the scalar path it can be switched to;
 - ``forces`` columns, their sums and the static float;
 - the attributes, the preallocated state buffer and pickling.
 """
@@ -140,8 +140,8 @@ def test_takeoff_summary_agrees_with_its_history(takeoff_run, hydro: str) -> Non
 def test_simulator_fed_the_takeoff_commands_reproduces_it_bitwise(takeoff_run, make_sim, hydro: str) -> None:
     run = takeoff_run(hydro)
     states, commands = run["states"], run["commands"]
-    # The scripted take-off integrates on the scalar path: bitwise on it, and within 1e-9 with the
-    # climb through the SIMD flight kernel (the default).
+    # The scripted take-off integrates on the scalar path: bitwise on it, and within 1e-9 through
+    # the SIMD kernel (the default; with the planing hull the water run goes through it too).
     sim = make_sim(num_craft=1, hydro=hydro, dt=0.025, substeps=2)
     for kernel in (False, True):
         sim.set_kernel(kernel)
@@ -167,7 +167,7 @@ def test_one_substep_simulator_reproduces_every_physics_step(takeoff_run, make_s
     sim = make_sim(num_craft=1, hydro=hydro, dt=0.025, substeps=1)
     assert sim.control_dt == 0.025
     # Each 0.05 s command is held over two 0.025 s control steps: bitwise on the scalar path, within
-    # 1e-9 with the flight kernel.
+    # 1e-9 through the SIMD kernel.
     for kernel in (False, True):
         sim.set_kernel(kernel)
         try:
@@ -634,7 +634,7 @@ def test_no_water_forces_in_cruise(make_sim, cruise: dict) -> None:
 
 
 def test_the_flight_kernel_agrees_with_the_scalar_path_in_cruise(make_sim, cruise: dict) -> None:
-    # Craft in cruise at different pitch rates, 1 s each way: the SIMD flight kernel (the default)
+    # Craft in cruise at different pitch rates, 1 s each way: the SIMD kernel (the default)
     # and the scalar reference path (set_kernel(False)) agree to 1e-9 (the Rust tests measure
     # 1e-14 over whole episodes).
     kernel, scalar = make_sim(num_craft=8, tag="kernel"), make_sim(num_craft=8, tag="scalar")

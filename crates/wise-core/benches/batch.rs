@@ -5,11 +5,11 @@
 //!   cheapest second of the water run; the tasks' episode mix is in `benchmarks/bench_envs.py`);
 //! - `regime`: the same block from the states of the paper's scripted take-off at 18 s
 //!   (planing, the costliest regime) and at 30 s (flight in ground effect), commands held,
-//!   N = 4096; in flight both through the SIMD flight kernel (`flight/kernel`, the default) and
-//!   through the scalar path alone (`flight/scalar`, `BatchEngine::set_kernel(false)`), side by
-//!   side in one run;
+//!   N = 4096; each both through the SIMD kernel (`planing/kernel`, `flight/kernel`, the
+//!   default) and through the scalar path alone (`…/scalar`, `BatchEngine::set_kernel(false)`),
+//!   side by side in one run;
 //! - `kernel_call`: one kernel call (4 craft, one control step) on each instruction set against
-//!   the scalar path's 4 control steps of the same craft.
+//!   the scalar path's 4 control steps of the same craft, planing and in flight.
 //!
 //! `cargo bench -p wise-core --bench batch` (or `python benchmarks/bench_simulator.py`,
 //! which runs it beside the Python measurements and reads its medians).
@@ -76,7 +76,8 @@ fn bench(c: &mut Criterion) {
     group.sample_size(10);
     let n = 4096;
     for (name, t, kernel) in [
-        ("planing", 18.0, true),
+        ("planing/kernel", 18.0, true),
+        ("planing/scalar", 18.0, false),
         ("flight/kernel", 30.0, true),
         ("flight/scalar", 30.0, false),
     ] {
@@ -96,32 +97,34 @@ fn bench(c: &mut Criterion) {
     }
     group.finish();
 
-    // One kernel call against the scalar path on the same 4 craft in flight.
-    let s = run.state_at(30.0).expect("inside the run");
-    let u = Controls::new(s[THROTTLE], s[ELEVATOR]);
-    let lanes = LaneBlock::gather([&s; LANES], [(u.throttle, u.elevator); LANES]);
+    // One kernel call against the scalar path on the same 4 craft, planing and in flight.
     let (dt, sub) = (wise_core::batch::DEFAULT_DT, wise_core::batch::DEFAULT_SUBSTEPS);
     let mut group = c.benchmark_group("kernel_call");
     group.throughput(Throughput::Elements(LANES as u64));
-    for isa in [Isa::Avx2Fma, Isa::Baseline] {
-        let Some(kernel) = FlightKernel::with_isa(&model, isa) else {
-            continue;
-        };
-        group.bench_function(format!("flight/kernel/{}", isa.name()), |b| {
-            b.iter(|| kernel.step(std::hint::black_box(&lanes), dt, sub))
+    for (regime, t) in [("planing", 18.0), ("flight", 30.0)] {
+        let s = run.state_at(t).expect("inside the run");
+        let u = Controls::new(s[THROTTLE], s[ELEVATOR]);
+        let lanes = LaneBlock::gather([&s; LANES], [(u.throttle, u.elevator); LANES]);
+        for isa in [Isa::Avx2Fma, Isa::Baseline] {
+            let Some(kernel) = FlightKernel::with_isa(&model, isa) else {
+                continue;
+            };
+            group.bench_function(format!("{regime}/kernel/{}", isa.name()), |b| {
+                b.iter(|| kernel.step(std::hint::black_box(&lanes), dt, sub))
+            });
+        }
+        group.bench_function(format!("{regime}/scalar"), |b| {
+            b.iter(|| {
+                let mut out = [s; LANES];
+                for y in &mut out {
+                    for _ in 0..sub {
+                        *y = rk4_step(|x| model.derivatives(x, &u), std::hint::black_box(y), dt);
+                    }
+                }
+                out
+            })
         });
     }
-    group.bench_function("flight/scalar", |b| {
-        b.iter(|| {
-            let mut out = [s; LANES];
-            for y in &mut out {
-                for _ in 0..sub {
-                    *y = rk4_step(|x| model.derivatives(x, &u), std::hint::black_box(y), dt);
-                }
-            }
-            out
-        })
-    });
     group.finish();
 }
 

@@ -1,6 +1,7 @@
-//! Whole episode batches with the flight kernel against the scalar path: the ground-effect task
-//! and the take-off from airborne starts (the climb and the band), through `TaskBatch` with
-//! NEXT_STEP autoresets, on the same open-loop actions. With the kernel the outputs agree with the
+//! Whole episode batches with the kernel against the scalar path: the ground-effect task, the
+//! take-off from airborne starts (the climb and the band) and the take-off from rest (the water
+//! run through the hump, planing, lift-off), through `TaskBatch` with NEXT_STEP autoresets, on
+//! the same open-loop actions. With the kernel the outputs agree with the
 //! scalar path's to [`TOL`], and they stay bit for bit the same across 1, 2 and 3 threads and
 //! batch sizes (a craft's trajectory depends only on its seed, its index and its actions).
 
@@ -8,7 +9,7 @@ mod common;
 
 use wise_core::batch::BatchConfig;
 use wise_core::kernel::Isa;
-use wise_core::task::{AutoReset, CraftOutput, TaskBatch, TaskConfig};
+use wise_core::task::{AutoReset, CraftOutput, TaskBatch, TaskConfig, OBS_NAMES, OBS_SCALES};
 use wise_core::HydroMethod;
 
 /// Largest difference between the kernel's and the scalar path's observations and rewards over
@@ -30,7 +31,14 @@ fn action(i: usize, k: usize) -> [f64; 2] {
     ]
 }
 
-/// The task `name`; the take-off starts airborne in every episode, so that its craft fly.
+/// A take-off's open-loop action: full throttle, and an elevator held at one of a spread of
+/// settings from nose down to well nose up (a different one for every craft), so that the batch
+/// holds craft stuck behind the hump, planing, porpoising, lifting off and climbing.
+fn takeoff_action(i: usize, _k: usize) -> [f64; 2] {
+    [1.0, -0.30 + 0.35 * ((i * 7) % 48) as f64 / 47.0]
+}
+
+/// The task `name`; the take-off starts airborne in 80 % of the episodes, so that its craft fly.
 fn task(name: &str) -> TaskConfig {
     let mut cfg = TaskConfig::load(name).unwrap();
     if name.starts_with("takeoff") {
@@ -63,11 +71,23 @@ fn batch(cfg: &TaskConfig, n: usize, threads: usize, kernel: bool) -> TaskBatch 
 
 /// Every output of every step, craft-major within a step.
 fn run(cfg: &TaskConfig, n: usize, threads: usize, kernel: bool) -> Vec<CraftOutput> {
+    run_with(cfg, n, threads, kernel, STEPS, action)
+}
+
+/// As [`run`], for `steps` steps of the actions `act(craft, step)`.
+fn run_with(
+    cfg: &TaskConfig,
+    n: usize,
+    threads: usize,
+    kernel: bool,
+    steps: usize,
+    act: fn(usize, usize) -> [f64; 2],
+) -> Vec<CraftOutput> {
     let mut b = batch(cfg, n, threads, kernel);
     assert_eq!(b.engine().kernel_isa().is_some(), kernel);
-    let mut out = Vec::with_capacity(STEPS * n);
-    for k in 0..STEPS {
-        let actions: Vec<[f64; 2]> = (0..n).map(|i| action(i, k)).collect();
+    let mut out = Vec::with_capacity(steps * n);
+    for k in 0..steps {
+        let actions: Vec<[f64; 2]> = (0..n).map(|i| act(i, k)).collect();
         b.step(&actions).unwrap();
         out.extend(b.outputs().copied());
     }
@@ -135,6 +155,35 @@ fn ground_effect_episodes_agree_with_the_scalar_path() {
 #[test]
 fn airborne_takeoff_episodes_agree_with_the_scalar_path() {
     kernel_and_scalar_agree("takeoff_v1");
+}
+
+#[test]
+fn takeoff_episodes_from_rest_agree_with_the_scalar_path() {
+    // The task file's own start (at rest or taxiing, on the water), 50 s: the whole water run of
+    // every craft through the kernel's wet equations, then the climb of those that lift off.
+    let cfg = TaskConfig::load("takeoff_v1").unwrap();
+    let (n, steps) = (48, 1000);
+    let kernel = run_with(&cfg, n, 2, true, steps, takeoff_action);
+    let scalar = run_with(&cfg, n, 2, false, steps, takeoff_action);
+    let (worst, differ) = compare(&kernel, &scalar);
+    // Which craft left the water at some point (the observed hull clearance 5 cm or more).
+    let clearance = OBS_NAMES.iter().position(|&name| name == "hull_clearance").unwrap();
+    let lifted = (0..n)
+        .filter(|&i| (0..steps).any(|k| scalar[k * n + i].obs[clearance] * OBS_SCALES[clearance] > 0.05))
+        .count();
+    let ends = kernel.iter().filter(|o| o.terminated || o.truncated).count();
+    println!(
+        "take-off from rest: {} craft-steps, {lifted} of {n} craft off the water, {ends} episode ends, \
+         largest relative difference {worst:e}, {:.1} % of the outputs not bit-identical",
+        kernel.len(),
+        100.0 * differ
+    );
+    assert!(
+        lifted >= n / 8 && lifted < n,
+        "the spread of elevators covers stuck and flying craft: {lifted}"
+    );
+    assert!(worst <= TOL, "take-off from rest: {worst:e}");
+    assert!(differ > 0.5, "the kernel path left no trace on the water ({differ})");
 }
 
 #[test]

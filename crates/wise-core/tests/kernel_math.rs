@@ -3,7 +3,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use wise_core::kernel::math::{atan, atan2, cbrt, exp, sin_cos, EXP_MAX, EXP_MIN, SIN_COS_MAX};
+use wise_core::kernel::math::{atan, atan2, cbrt, exp, ln, powf, sin_cos, EXP_MAX, EXP_MIN, SIN_COS_MAX};
 use wise_core::kernel::F4;
 
 /// Distance in ulp between `a` and the reference `b` (finite, same sign or zero).
@@ -190,5 +190,53 @@ fn cbrt_is_within_two_ulp_of_std() {
     );
     assert_eq!(cbrt(F4([8.0, 27.0, 0.125, 1.0])).0, [2.0, 3.0, 0.5, 1.0]);
     let bad = cbrt(F4([0.0, -8.0, f64::INFINITY, f64::NAN]));
+    assert!(bad.0.iter().all(|v| v.is_nan()), "outside the domain: NaN, {bad:?}");
+}
+
+#[test]
+fn ln_is_within_four_ulp_of_std() {
+    worst(
+        "ln, x in 1e-300..1e300",
+        400_000,
+        4.0,
+        |r| 10f64.powf(r.random_range(-300.0..300.0)),
+        ln,
+        f64::ln,
+    );
+    // Near 1, where ln x is small and its relative error the hardest to hold.
+    worst("ln [0.5, 2]", 400_000, 4.0, |r| r.random_range(0.5..2.0), ln, f64::ln);
+    assert_eq!(
+        ln(F4([1.0, 2.0, 0.5, 4.0])).0,
+        [
+            0.0,
+            std::f64::consts::LN_2,
+            -std::f64::consts::LN_2,
+            2.0 * std::f64::consts::LN_2
+        ]
+    );
+    let bad = ln(F4([0.0, -1.0, f64::INFINITY, f64::NAN]));
+    assert!(bad.0.iter().all(|v| v.is_nan()), "outside the domain: NaN, {bad:?}");
+}
+
+#[test]
+fn powers_of_the_planing_equations_are_within_eight_ulp_of_std() {
+    // The kernel's water equations raise trims (2-15 deg) to 1.1, lift coefficients (0-1) to 0.6
+    // and wetted lengths over beam (0-1) to exponents of 0-2.
+    for (name, lo, hi, y) in [
+        ("trim^1.1", 2.0, 15.0, 1.1),
+        ("C_L0^0.6", 1e-6, 1.0, 0.6),
+        ("lambda^0.05", 1e-3, 1.0, 0.05),
+        ("lambda^2", 1e-3, 1.0, 2.0),
+    ] {
+        worst(
+            name,
+            100_000,
+            8.0,
+            |r| r.random_range(lo..hi),
+            |x| powf(x, F4::splat(y)),
+            |x| x.powf(y),
+        );
+    }
+    let bad = powf(F4([0.0, -1.0, f64::NAN, 2.0]), F4([1.1, 1.1, 1.1, f64::NAN]));
     assert!(bad.0.iter().all(|v| v.is_nan()), "outside the domain: NaN, {bad:?}");
 }

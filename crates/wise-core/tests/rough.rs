@@ -104,6 +104,10 @@ fn a_calm_sea_and_still_air_in_a_task_file_change_no_bit() {
         ..WindSpec::at_w20(None, Drawn::Fixed(0.0))
     });
     let (mut a, mut b) = (batch(plain, 4), batch(calm, 4));
+    // Both on the scalar path: the craft with a sea (even a flat one) take it, and the SIMD
+    // kernel, which takes the plain ones, agrees with it to ~1e-15, not bit for bit
+    // (tests/kernel_episodes.rs).
+    a.set_kernel(false);
     a.reset(None, None).unwrap();
     b.reset(None, None).unwrap();
     let actions: Vec<[f64; 2]> = (0..4).map(|i| [1.0, -0.2 + 0.1 * i as f64]).collect();

@@ -366,6 +366,9 @@ fn sea_state_zero_and_still_air_change_no_bit() {
     };
     let mut a = engine(HydroMethod::Planing, 8, 1, None);
     let mut b = engine(HydroMethod::Planing, 8, 1, Some(still));
+    // Both on the scalar path: the craft with weather take it, and the SIMD kernel, which takes
+    // the calm ones, agrees with it to ~1e-15, not bit for bit (tests/kernel_episodes.rs).
+    a.set_kernel(false);
     a.reset_sampled(None).unwrap();
     b.reset_sampled(None).unwrap();
     assert!(!b.weather()[0].is_calm(), "the still wind is modelled");

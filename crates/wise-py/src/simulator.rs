@@ -142,15 +142,15 @@ impl Simulator {
         self.num_threads
     }
 
-    /// Step the craft in free flight over calm water through the SIMD flight kernel (`True`,
-    /// the default) or every craft through the scalar reference path (`False`); results agree
-    /// to about 1e-15 relative per step. For benchmarks and tests that compare the two.
+    /// Step the calm craft of the file through the SIMD kernel (`True`, the default: four at a
+    /// time, in free flight, and on the water too with the `planing` hull) or every craft through
+    /// the scalar reference path (`False`); results agree to about 1e-15 relative per step. For benchmarks and tests that compare the two.
     fn set_kernel(&self, enabled: bool) -> PyResult<()> {
         lock(&self.engine, CLASS)?.set_kernel(enabled);
         Ok(())
     }
 
-    /// The instruction set the flight kernel runs on (`"avx2+fma"` or `"baseline"`), `None`
+    /// The instruction set the SIMD kernel runs on (`"avx2+fma"` or `"baseline"`), `None`
     /// when every craft takes the scalar path (switched off, or a model it does not cover).
     #[getter]
     fn kernel(&self) -> PyResult<Option<&'static str>> {

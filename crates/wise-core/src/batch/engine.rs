@@ -265,7 +265,7 @@ impl Block<'_> {
     }
 }
 
-/// How the engine advances craft by one control step: the model, the step, and the flight
+/// How the engine advances craft by one control step: the model, the step, and the SIMD
 /// kernel when it is on.
 struct Stepper<'a> {
     model: &'a Model,
@@ -276,44 +276,51 @@ struct Stepper<'a> {
 
 impl Stepper<'_> {
     /// Whether craft `k` of `b` goes to the kernel: it is on and covers the model, and the craft
-    /// is not held, in calm weather, the file's craft, and starts clear of the water
-    /// ([`crate::kernel::FlightConstants::starts_clear`]). Its own state decides, nothing else.
-    fn flies(&self, b: &Block<'_>, k: usize) -> bool {
+    /// is not held, in calm weather, the file's craft, and a state the kernel takes
+    /// ([`crate::kernel::FlightConstants::takes`]: any with the `planing` hull, otherwise one
+    /// clear of the water). Its own state decides, nothing else.
+    fn goes_to_kernel(&self, b: &Block<'_>, k: usize) -> bool {
         self.kernel.is_some_and(|kernel| {
             !b.faulted[k]
                 && b.weather[k].is_calm()
                 && b.variations[k].is_nominal()
-                && kernel.constants().starts_clear(&b.states[k])
+                && kernel.constants().takes(&b.states[k])
         })
     }
 
-    /// Advance every craft `k` of `b` with `controls[k]` given: those that fly four at a time
-    /// through the kernel (the last group padded with copies of its first lane, whose results
-    /// are dropped), the others, and any lane the kernel refuses, by [`CraftMut::advance`].
+    /// Advance every craft `k` of `b` with `controls[k]` given: those the kernel takes four at a
+    /// time, grouped by regime (craft starting on the water apart from those clear of it, so that
+    /// a group of flying craft skips the water's equations), each group's last padded with copies
+    /// of its first lane, whose results are dropped; the others, and any lane the kernel refuses,
+    /// by [`CraftMut::advance`].
     fn advance(&self, b: &mut Block<'_>, controls: &[Option<Controls>]) {
-        let mut group = [0usize; LANES];
-        let mut used = 0;
+        // groups[0]: clear of the water; groups[1]: on it.
+        let mut groups = [[0usize; LANES]; 2];
+        let mut used = [0usize; 2];
         for (k, c) in controls.iter().enumerate() {
             let Some(c) = c else { continue };
-            if self.flies(b, k) {
-                group[used] = k;
-                used += 1;
-                if used == LANES {
-                    self.advance_group(b, &group, used, controls);
-                    used = 0;
+            if self.goes_to_kernel(b, k) {
+                let r = usize::from(!self.kernel.expect("a kernel").constants().starts_clear(&b.states[k]));
+                groups[r][used[r]] = k;
+                used[r] += 1;
+                if used[r] == LANES {
+                    self.advance_group(b, &groups[r], LANES, controls);
+                    used[r] = 0;
                 }
             } else {
                 b.craft(k).advance(self.model, c, self.dt, self.substeps);
             }
         }
-        if used > 0 {
-            self.advance_group(b, &group, used, controls);
+        for r in 0..2 {
+            if used[r] > 0 {
+                self.advance_group(b, &groups[r], used[r], controls);
+            }
         }
     }
 
-    /// The kernel's step of the craft `group[..used]` of `b`; a lane it refuses (the hull
-    /// reached the water, or a non-finite result) is done again by the scalar path from its
-    /// start state, which the kernel left untouched.
+    /// The kernel's step of the craft `group[..used]` of `b`; a lane it refuses (a non-finite
+    /// result, or the hull reached the water where the kernel has no water forces) is done again
+    /// by the scalar path from its start state, which the kernel left untouched.
     fn advance_group(&self, b: &mut Block<'_>, group: &[usize; LANES], used: usize, controls: &[Option<Controls>]) {
         let kernel = self.kernel.expect("only called with a kernel");
         let craft = |l: usize| group[if l < used { l } else { 0 }];
@@ -429,7 +436,7 @@ pub struct BatchEngine {
     pool: rayon::ThreadPool,
     /// Batches smaller than this run on the calling thread ([`SERIAL_BELOW`] by default).
     serial_below: usize,
-    /// The flight kernel of the model (`None`: the model is not one it covers).
+    /// The SIMD kernel of the model (`None`: the model is not one it covers).
     kernel: Option<FlightKernel>,
     /// Whether steps use the kernel where it applies (default true).
     use_kernel: bool,
@@ -550,16 +557,16 @@ impl BatchEngine {
         self.serial_below
     }
 
-    /// Whether steps and rollouts run the craft in free flight over calm water four at a time
-    /// through the SIMD flight kernel ([`crate::kernel`]; default true) or every craft through
-    /// the scalar path (the reference). The two agree to about 1e-15 relative per step
-    /// (`tests/kernel_step.rs`); either way a craft's trajectory depends only on its own state,
+    /// Whether steps and rollouts run the calm craft of the file four at a time through the SIMD
+    /// kernel ([`crate::kernel`]: in free flight, and on the water with the `planing` hull;
+    /// default true) or every craft through the scalar path (the reference). The two agree to
+    /// about 1e-15 relative per step (`tests/kernel_step.rs`, `tests/kernel_water.rs`); either way a craft's trajectory depends only on its own state,
     /// seed and actions. A switch for benchmarks and tests that compare the two.
     pub fn set_kernel(&mut self, enabled: bool) {
         self.use_kernel = enabled;
     }
 
-    /// The instruction set the flight kernel runs on, `None` when steps use the scalar path only
+    /// The instruction set the SIMD kernel runs on, `None` when steps use the scalar path only
     /// (switched off by [`BatchEngine::set_kernel`], or a model the kernel does not cover).
     pub fn kernel_isa(&self) -> Option<Isa> {
         self.active_kernel().map(FlightKernel::isa)
@@ -762,8 +769,9 @@ impl BatchEngine {
     /// interrupted (as [`BatchEngine::for_each_craft_atomic`]). Per block of craft: `prepare`
     /// each craft (with its entry of `extra` and of `inputs`), which gives the commands to hold
     /// over its step or `None` for no step (a craft reset instead); then the engine advances the
-    /// craft with commands, those in free flight over calm water four at a time through the
-    /// flight kernel and the rest one by one through the scalar path ([`CraftMut::advance`]);
+    /// craft with commands, those the SIMD kernel takes four at a time through it (calm, the
+    /// file's craft; in flight, and on the water with the `planing` hull) and the rest one by
+    /// one through the scalar path ([`CraftMut::advance`]);
     /// then `finish` each craft that was advanced; then `emit` every craft of the block into
     /// the block's part of `sink` (`emit(part, k, extra, state)` for its k-th craft), so that
     /// the results are written out in the same parallel pass. Which path a craft takes depends

@@ -1,4 +1,4 @@
-//! Runtime dispatch of the flight kernel: one AVX2 + FMA instantiation when the CPU has them
+//! Runtime dispatch of the SIMD kernel: one AVX2 + FMA instantiation when the CPU has them
 //! (`is_x86_feature_detected!`), a baseline one otherwise (SSE2 on x86-64, whatever the target
 //! guarantees elsewhere). The shipped build sets no global target feature, so wheels stay
 //! portable; only the one function below is compiled for AVX2.
@@ -52,7 +52,8 @@ impl Isa {
     }
 }
 
-/// The flight kernel of one model, with the instruction set it runs on.
+/// The SIMD kernel of one model (flight, and the calm water with the `planing` hull), with the
+/// instruction set it runs on.
 #[derive(Debug, Clone)]
 pub struct FlightKernel {
     constants: FlightConstants,
@@ -89,9 +90,9 @@ impl FlightKernel {
     }
 
     /// One control step of `substeps` RK4 steps of `dt` s for the [`LANES`] craft of `block`:
-    /// their new states (`[j].0[l]` entry j of lane l) and which lanes are good (hull clear of the
-    /// water at every stage, result finite). A lane that is not good must be recomputed by the
-    /// scalar path from its start state.
+    /// their new states (`[j].0[l]` entry j of lane l) and which lanes are good (result finite
+    /// and, unless the kernel covers the water, hull clear of it at every stage). A lane that is
+    /// not good must be recomputed by the scalar path from its start state.
     pub fn step(&self, block: &LaneBlock, dt: f64, substeps: usize) -> ([F4; STATE_DIM], [bool; LANES]) {
         let (y, good) = match self.isa {
             #[cfg(target_arch = "x86_64")]

@@ -1,17 +1,20 @@
-//! The free-flight right-hand side and RK4 over [`LANES`] craft in structure-of-arrays form.
+//! The right-hand side and RK4 over [`LANES`] craft in structure-of-arrays form: free flight,
+//! and with the `planing` hull the calm water too ([`super::water`]).
 //!
 //! The same equations as the scalar path ([`crate::dynamics::Model::derivatives`] with
-//! [`crate::aero::AnalyticAero::breakdown_sc`], [`crate::propulsion::Propulsion::thrust_at_power`]
-//! and [`crate::actuators::Actuators`]) in the same order of operations, for the one regime where
-//! most of them vanish: calm water, still air, the file's craft, air density above 0 and the hull
-//! clear of the water, where every water force is exactly zero (the `hydrostatic` and `planing`
-//! methods return before computing any when the lowest keel corner is at or above the water; the
-//! `strip` method's sections are all dry then, so its sums stay zero). Branches are selects; the
-//! only differences from the scalar path are the transcendental functions ([`super::math`] against
+//! [`crate::aero::AnalyticAero::breakdown_sc`], [`crate::propulsion::Propulsion::thrust_at_power`],
+//! [`crate::actuators::Actuators`] and, on the water, [`crate::hydro::hydro_forces_sc`]) in the
+//! same order of operations, for calm water, still air, the file's craft and air density above
+//! 0. With the `planing` hull every state is covered; with the other hull methods only the hull
+//! clear of the water, where every water force is exactly zero (the `hydrostatic` method returns
+//! before computing any when the lowest keel corner is at or above the water; the `strip`
+//! method's sections are all dry then, so its sums stay zero). Branches are selects; the only
+//! differences from the scalar path are the transcendental functions ([`super::math`] against
 //! the platform's libm), a few ulp each.
 
 use super::lanes::{F4, LANES, M4};
 use super::math::{atan, atan2, cbrt, exp, sin_cos};
+use super::water::{self, WaterConstants};
 use crate::actuators::Actuators;
 use crate::aero::stall::Separation;
 use crate::aero::{AeroModel, AnalyticAero};
@@ -20,7 +23,8 @@ use crate::propulsion::{Propulsion, ThrustLaw};
 use crate::state::{StateVector, CONTROL_DIM, ELEVATOR, H, Q, STATE_DIM, THETA, THROTTLE, U, W, X};
 
 /// Least height, m, of the hull's lowest keel corner above the calm water at every RK stage of a
-/// step for the kernel to keep a lane (the scalar path switches the water off at 0; the margin
+/// step for the kernel to keep a lane when it has no water forces (hull methods other than
+/// `planing`) (the scalar path switches the water off at 0; the margin
 /// keeps lanes whose sines differ from the scalar's by an ulp off the boundary).
 pub const CLEARANCE_MARGIN: f64 = 1e-6;
 
@@ -54,6 +58,8 @@ pub struct FlightConstants {
     aero: AnalyticAero,
     propulsion: Propulsion,
     actuators: Actuators,
+    /// The calm water's forces, for the `planing` hull (`None`: lanes must stay clear of it).
+    water: Option<WaterConstants>,
 }
 
 impl FlightConstants {
@@ -82,6 +88,7 @@ impl FlightConstants {
             aero: aero.clone(),
             propulsion: craft.propulsion,
             actuators: craft.actuators,
+            water: WaterConstants::new(model),
         })
     }
 
@@ -96,12 +103,25 @@ impl FlightConstants {
         low
     }
 
-    /// Whether the scalar state `s` starts clear of the water by [`CLEARANCE_MARGIN`] (the
-    /// engine's test of which craft to give the kernel).
+    /// Whether the scalar state `s` starts clear of the water by [`CLEARANCE_MARGIN`].
     #[inline]
     pub fn starts_clear(&self, s: &StateVector) -> bool {
         let (st, ct) = s[THETA].sin_cos();
         crate::hydro::hull::lowest_point_height(&self.keel_corners, s[H], st, ct) >= CLEARANCE_MARGIN
+    }
+
+    /// Whether the kernel computes the water's forces (the `planing` hull), so that it covers
+    /// craft on the water too.
+    #[inline]
+    pub fn covers_water(&self) -> bool {
+        self.water.is_some()
+    }
+
+    /// Whether the kernel takes the scalar state `s`: every state when it covers the water,
+    /// otherwise those that start clear of it (the engine's test of which craft to give it).
+    #[inline]
+    pub fn takes(&self, s: &StateVector) -> bool {
+        self.covers_water() || self.starts_clear(s)
     }
 }
 
@@ -164,15 +184,19 @@ fn thrust(p: &Propulsion, rho: f64, throttle: F4, v: F4) -> F4 {
     }
 }
 
-/// ẏ of the lanes `s` under commands `c` in free flight (the scalar path's derivative with every
-/// water force zero), and which lanes have the hull clear of the water by [`CLEARANCE_MARGIN`]
-/// at `s`.
+/// ẏ of the lanes `s` under commands `c` (the scalar path's derivative over calm water), and
+/// which lanes the kernel may keep: all with the water's forces, otherwise those whose hull is
+/// clear of the water by [`CLEARANCE_MARGIN`] at `s` (their water forces are zero).
 #[inline(always)]
 fn derivative(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; CONTROL_DIM]) -> ([F4; STATE_DIM], M4) {
     let a = &k.aero;
     let ge = &a.ground_effect;
     let (st, ct) = sin_cos(s[THETA]);
-    let clear = k.lowest_point(s[H], st, ct).ge(F4::splat(CLEARANCE_MARGIN));
+    let low = k.lowest_point(s[H], st, ct);
+    let (hydro, kept) = match &k.water {
+        Some(wk) => (water::forces(wk, s, st, ct, low), M4::splat(true)),
+        None => (water::Force4::ZERO, low.ge(F4::splat(CLEARANCE_MARGIN))),
+    };
     // The wing's height (Craft::wing_height_sc) and the air-relative velocity in calm air with a
     // head wind (weather::air_relative_velocity with the air at rest: v_h = −W, v_up = 0).
     let wing_height = s[H] + st * k.ge_ref.0 - ct * k.ge_ref.1;
@@ -220,7 +244,7 @@ fn derivative(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; CONTROL_DIM]) -
     let cl = tail_cl * a.tail_ratio + wing_cl;
     let cd = tail_cd * a.tail_ratio + wing_cd;
 
-    // Model::forces_sc: the aerodynamic force where there is airspeed, the thrust, no water.
+    // Model::forces_sc: the aerodynamic force where there is airspeed, the water's, the thrust.
     let qs = airspeed * k.half_rho * airspeed * k.wing_area;
     let (c_a, c_n) = (cl * sa - cd * ca, -cl * ca - cd * sa);
     let aero_fx = flying.select(qs * c_a, zero);
@@ -231,10 +255,10 @@ fn derivative(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; CONTROL_DIM]) -
     let thrust_fx = t * tc;
     let thrust_fz = -t * ts;
     let thrust_m = thrust_fx * k.propulsion.thrust_z;
-    // ForceBreakdown::total: aero + (the zero water forces) + thrust.
-    let fx = (aero_fx + 0.0) + thrust_fx;
-    let fz = (aero_fz + 0.0) + thrust_fz;
-    let m = (aero_m + 0.0) + thrust_m;
+    // ForceBreakdown::total: aero + water + thrust.
+    let fx = (aero_fx + hydro.fx) + thrust_fx;
+    let fz = (aero_fz + hydro.fz) + thrust_fz;
+    let m = (aero_m + hydro.m) + thrust_m;
 
     // Model::rates.
     let act = &k.actuators;
@@ -250,7 +274,7 @@ fn derivative(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; CONTROL_DIM]) -
         .clamp(-act.throttle_rate, act.throttle_rate);
     d[ELEVATOR] = ((c[1].clamp(act.elevator_min, act.elevator_max) - s[ELEVATOR]) / act.elevator_time_constant)
         .clamp(-act.elevator_rate, act.elevator_rate);
-    (d, clear)
+    (d, kept)
 }
 
 /// `y + k·h` over every state entry.
@@ -261,8 +285,8 @@ fn axpy(y: &[F4; STATE_DIM], k: &[F4; STATE_DIM], h: f64) -> [F4; STATE_DIM] {
 
 /// One control step of `substeps` RK4 steps of `dt` s from the lanes `s` under the commands `c`
 /// held over it ([`crate::integrator::rk4_step`]'s arithmetic). Returns the lanes' new states and
-/// which lanes are good: the hull clear by [`CLEARANCE_MARGIN`] at every stage state and every
-/// entry of the result finite. Lanes that are not good must be recomputed by the scalar path.
+/// which lanes are good: every entry of the result finite and, without the water's forces, the
+/// hull clear by [`CLEARANCE_MARGIN`] at every stage state. Lanes that are not good must be recomputed by the scalar path.
 #[inline(always)]
 pub fn step_lanes(
     k: &FlightConstants,
@@ -273,14 +297,27 @@ pub fn step_lanes(
 ) -> ([F4; STATE_DIM], M4) {
     let mut y = *s;
     let mut good = M4::splat(true);
+    // The four stages in one loop, so that the derivative is compiled once: stage i is evaluated
+    // at y + kᵢ₋₁ · OFFSET[i−1] and weighs in by WEIGHT[i], summed as ((k₁ + 2k₂) + 2k₃) + k₄.
+    const WEIGHT: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
+    let offset = [0.5 * dt, 0.5 * dt, dt];
     for _ in 0..substeps {
-        let (k1, c1) = derivative(k, &y, c);
-        let (k2, c2) = derivative(k, &axpy(&y, &k1, 0.5 * dt), c);
-        let (k3, c3) = derivative(k, &axpy(&y, &k2, 0.5 * dt), c);
-        let (k4, c4) = derivative(k, &axpy(&y, &k3, dt), c);
-        good = good & c1 & c2 & c3 & c4;
+        let mut stage = y;
+        let mut sum = y;
+        for i in 0..4 {
+            let (ki, kept) = derivative(k, &stage, c);
+            good = good & kept;
+            sum = if i == 0 {
+                ki
+            } else {
+                std::array::from_fn(|j| sum[j] + ki[j] * WEIGHT[i])
+            };
+            if i < 3 {
+                stage = axpy(&y, &ki, offset[i]);
+            }
+        }
         let h = dt / 6.0;
-        y = std::array::from_fn(|i| y[i] + (((k1[i] + k2[i] * 2.0) + k3[i] * 2.0) + k4[i]) * h);
+        y = std::array::from_fn(|i| y[i] + sum[i] * h);
         if !good.any() {
             break;
         }

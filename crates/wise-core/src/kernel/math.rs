@@ -1,13 +1,16 @@
-//! Vectorisable transcendental functions over [`F4`] lanes: exp, sin and cos, atan and atan2, cbrt.
+//! Vectorisable transcendental functions over [`F4`] lanes: exp, sin and cos, atan and atan2, cbrt,
+//! and ln with the power built on it.
 //!
-//! Each is a branch-free port of the Cephes Math Library's double-precision routine (S. L. Moshier,
+//! Each but `ln` is a branch-free port of the Cephes Math Library's double-precision routine (S. L. Moshier,
 //! *Methods and Programs for Mathematical Functions*, 1989; netlib.org/cephes, files `exp.c`,
 //! `sin.c`, `atan.c`, `cbrt.c`): the same range reduction and the same minimax coefficients, with
 //! the branches on the argument turned into selects over lanes and `floor`/`ldexp`/`frexp` done
 //! with the bit operations of [`super::lanes`]. Cephes gives their peak relative errors in IEEE
 //! double as 2.2e-16 (exp over ±708), 2.2e-16 (sin and cos over ±1.07e9), 2.2e-16 (atan over ±10
 //! and beyond through the reduction) and 1.1e-16 (cbrt over 1e-308 to 1e308);
-//! `tests/kernel_math.rs` measures them against the standard library in ulp. Outside the stated
+//! `ln` is the series of the inverse hyperbolic tangent (Abramowitz & Stegun 4.1.27), whose
+//! coefficients are exact reciprocals. `tests/kernel_math.rs` measures them all against the
+//! standard library in ulp. Outside the stated
 //! domains a lane gives NaN (never a wrong finite number), which the kernel's finiteness check
 //! sends to the scalar path.
 
@@ -221,4 +224,55 @@ pub fn cbrt(x: F4) -> F4 {
     y = y - (y - x / (y * y)) * THIRD;
     let normal = x.ge(F4::splat(f64::MIN_POSITIVE)) & x.le(F4::splat(f64::MAX));
     normal.select(y, F4::splat(f64::NAN))
+}
+
+/// Terms of [`ln`]'s series: 1/(2k + 1) for k = 0 ..= 11, highest first.
+const LN_SERIES: [f64; 12] = [
+    1.0 / 23.0,
+    1.0 / 21.0,
+    1.0 / 19.0,
+    1.0 / 17.0,
+    1.0 / 15.0,
+    1.0 / 13.0,
+    1.0 / 11.0,
+    1.0 / 9.0,
+    1.0 / 7.0,
+    1.0 / 5.0,
+    1.0 / 3.0,
+    1.0,
+];
+
+/// ln x for positive normal x (within 4 ulp, `tests/kernel_math.rs`): x = m 2ᵉ with m in [√½, √2) from the bits (frexp), then
+/// ln m = 2 artanh s = 2 s Σ s²ᵏ/(2k + 1), s = (m − 1)/(m + 1) (Abramowitz & Stegun 4.1.27;
+/// |s| ≤ 0.1716, so twelve terms reach 1e-17 of the first), and ln x = e ln2 + ln m with ln2
+/// in two parts (the high one with 20 trailing zero bits, so that e ln2_hi is exact). NaN for
+/// x ≤ 0, subnormal or not finite.
+#[inline(always)]
+pub fn ln(x: F4) -> F4 {
+    const LN2_HI: f64 = 6.931_471_803_691_238_164_90e-1; // 0x3FE62E42FEE00000
+    const LN2_LO: f64 = 1.908_214_929_270_587_700_02e-10;
+    let bits = x.to_bits();
+    let biased = bits.shift_right(52);
+    // m in [1, 2): x with its exponent set to that of 1.
+    let m = F4::from_bits((bits & U4::splat(0x000F_FFFF_FFFF_FFFF)) | U4::splat(0x3FF0_0000_0000_0000));
+    let magic = super::lanes::ROUND_MAGIC;
+    let e = (F4::from_bits(U4::splat(magic.to_bits()).wrapping_add(biased)) - magic) - 1023.0;
+    // Halve m above √2 (exact) and count it in the exponent.
+    let high = m.gt(F4::splat(std::f64::consts::SQRT_2));
+    let m = high.select(m * 0.5, m);
+    let e = high.select(e + 1.0, e);
+    let s = (m - 1.0) / (m + 1.0);
+    let z = s * s;
+    let ln_m = (s * 2.0) * polevl(z, LN_SERIES);
+    let y = e * LN2_HI + (ln_m + e * LN2_LO);
+    let normal = x.ge(F4::splat(f64::MIN_POSITIVE)) & x.le(F4::splat(f64::MAX));
+    normal.select(y, F4::splat(f64::NAN))
+}
+
+/// xʸ = e^(y ln x) for positive normal x ([`ln`], [`exp`]); NaN for x ≤ 0. The relative error
+/// grows with |y ln x| (about |y ln x| × 2e-16 beyond the few ulp of the two functions): within
+/// 8 ulp at the powers of the planing equations (x below 20, y up to 2; `tests/kernel_math.rs`).
+#[inline(always)]
+pub fn powf(x: F4, y: F4) -> F4 {
+    exp(y * ln(x))
 }

@@ -2,18 +2,21 @@
 //! implementation of the scalar right-hand side for the regime it covers; the scalar path stays
 //! the reference and `tests/kernel_*.rs` hold the two together.
 //!
-//! This first slice covers free flight: calm water, still air, the file's craft, the analytic
-//! aerodynamics, air density above 0 and the hull clear of the water at every RK stage. Files,
-//! each with one job:
+//! It covers calm water, still air, the file's craft, the analytic aerodynamics and air density
+//! above 0: with the `planing` hull (the default) every state, on the water and off it; with the
+//! other hull methods free flight only, the hull clear of the water at every RK stage. Files, each
+//! with one job:
 //! - [`lanes`]: four f64 lanes as plain arrays with element-wise operators, selects and bits;
-//! - [`math`]: exp, sin/cos, atan/atan2 and cbrt over lanes (Cephes, branch-free);
-//! - [`flight`]: the flight derivative and RK4 over lanes, and the hoisted constants;
+//! - [`math`]: exp, sin/cos, atan/atan2, cbrt, ln and powers over lanes (branch-free);
+//! - [`flight`]: the derivative and RK4 over lanes, and the hoisted constants;
+//! - [`water`]: the calm water's forces on the `planing` hull over lanes;
 //! - [`dispatch`]: the AVX2 + FMA and baseline instantiations, chosen at run time.
 
 pub mod dispatch;
 pub mod flight;
 pub mod lanes;
 pub mod math;
+pub mod water;
 
 pub use dispatch::{FlightKernel, Isa};
 pub use flight::{FlightConstants, LaneBlock, CLEARANCE_MARGIN};

@@ -258,7 +258,7 @@ impl TaskBatch {
         self.engine.set_serial_below(craft);
     }
 
-    /// Whether steps run the flying craft through the SIMD flight kernel (default) or every
+    /// Whether steps run the craft the SIMD kernel covers through it (default) or every
     /// craft through the scalar path: see [`BatchEngine::set_kernel`].
     pub fn set_kernel(&mut self, enabled: bool) {
         self.engine.set_kernel(enabled);

@@ -1,0 +1,454 @@
+//! The calm-water forces of the `planing` hull over lanes of craft: the kernel's wet regime.
+//!
+//! The same equations as the scalar [`crate::hydro::hydro_forces_sc`] for
+//! [`HydroMethod::Planing`] over calm water (hydrostatic tables for buoyancy and damping,
+//! Schoenherr friction and the pre-planing residuary resistance of the displacement share,
+//! blended into Savitsky's planing forebody with Shuford's low-trim buoyancy; the formulas and
+//! their sources are cited there and in [`crate::hydro::planing`]), with the branches turned into
+//! selects. Three pieces stay scalar calls, once per wet lane: the two hydrostatic table lookups
+//! (a gather of eight channels on a (height, pitch) grid), Schoenherr's C_f (a table in log Re)
+//! and the residuary resistance (a table in the volumetric Froude number, only while the
+//! planing weight is below 1). Differences from the scalar path come from the lane functions
+//! ([`super::math`]: sin/cos, atan2 and the powers through ln and exp), a few ulp each.
+
+use std::sync::Arc;
+
+use super::lanes::{F4, LANES, M4};
+use super::math::{atan2, powf, sin_cos};
+use crate::craft::Craft;
+use crate::dynamics::Model;
+use crate::hydro::friction::schoenherr_cf;
+use crate::hydro::planing::{validity, SHUFORD_TRIM_DEG};
+use crate::hydro::{damping_coefficient, HydroMethod, PLANING_CV_BLEND, PLANING_TRIM_BLEND_DEG};
+use crate::state::{H, Q, STATE_DIM, THETA, U, W};
+
+/// Everything about the hull and the water that the wet equations need, hoisted once per
+/// engine.
+#[derive(Debug, Clone)]
+pub struct WaterConstants {
+    /// The craft (its hydrostatic tables and residuary resistance).
+    craft: Arc<Craft>,
+    /// Water density, kg/m³ (> 0).
+    rho: f64,
+    /// Gravity, m/s².
+    g: f64,
+    /// Kinematic viscosity of the water, m²/s.
+    nu: f64,
+    /// Damping per unit waterplane area and vertical speed, kg/(m² s).
+    damping: f64,
+    /// ITTC correlation allowance ΔC_f.
+    roughness: f64,
+    /// √(g b) of the hull's beam, m/s.
+    sqrt_g_beam: f64,
+    /// Hull beam, m.
+    beam: f64,
+    /// Forebody bottom angle to the datum, rad.
+    bottom_angle: f64,
+    /// (sin, cos) of the bottom angle.
+    bottom_sin_cos: (f64, f64),
+    /// tan β of the forebody deadrise.
+    tan_deadrise: f64,
+    /// Savitsky's deadrise β, deg, clamped to his validity box.
+    beta_deg: f64,
+    /// cos β of the clamped deadrise.
+    cos_beta: f64,
+    /// The step (transom of the forebody's planing surface), body (x, z), m.
+    step: (f64, f64),
+    /// Forebody length, step to bow, m.
+    forebody_length: f64,
+}
+
+impl WaterConstants {
+    /// The constants of `model`, or `None` when the wet kernel does not cover it: a hull method
+    /// other than `planing`, or no water.
+    pub fn new(model: &Model) -> Option<Self> {
+        let env = &model.env;
+        if model.hydro != HydroMethod::Planing || env.water_density.is_nan() || env.water_density <= 0.0 {
+            return None;
+        }
+        let craft = model.craft.clone();
+        let hull = &craft.hull;
+        let beta_deg = hull.deadrise.to_degrees().clamp(0.0, validity::DEADRISE_MAX_DEG);
+        Some(WaterConstants {
+            rho: env.water_density,
+            g: env.gravity,
+            nu: env.water_viscosity,
+            damping: damping_coefficient(&craft, env),
+            roughness: craft.config.hull.roughness_allowance,
+            sqrt_g_beam: (env.gravity * hull.beam).sqrt(),
+            beam: hull.beam,
+            bottom_angle: hull.bottom_angle,
+            bottom_sin_cos: craft.bottom_angle_sin_cos,
+            tan_deadrise: hull.tan_deadrise,
+            beta_deg,
+            cos_beta: beta_deg.to_radians().cos(),
+            step: (hull.step_x, hull.step_z),
+            forebody_length: craft.config.hull.forebody_length_m,
+            craft,
+        })
+    }
+}
+
+/// A body-axis force over lanes: (X, Z, M), N and N m.
+#[derive(Debug, Clone, Copy)]
+pub struct Force4 {
+    /// Along body x, N.
+    pub fx: F4,
+    /// Along body z (down), N.
+    pub fz: F4,
+    /// Pitching moment, N m.
+    pub m: F4,
+}
+
+impl Force4 {
+    /// No force on any lane.
+    pub const ZERO: Force4 = Force4 {
+        fx: F4([0.0; LANES]),
+        fz: F4([0.0; LANES]),
+        m: F4([0.0; LANES]),
+    };
+
+    #[inline(always)]
+    fn plus(self, o: Force4) -> Force4 {
+        Force4 {
+            fx: self.fx + o.fx,
+            fz: self.fz + o.fz,
+            m: self.m + o.m,
+        }
+    }
+
+    #[inline(always)]
+    fn scaled(self, k: F4) -> Force4 {
+        Force4 {
+            fx: self.fx * k,
+            fz: self.fz * k,
+            m: self.m * k,
+        }
+    }
+
+    /// This force on the lanes of `keep`, zero on the others.
+    #[inline(always)]
+    fn only(self, keep: M4) -> Force4 {
+        let zero = F4::splat(0.0);
+        Force4 {
+            fx: keep.select(self.fx, zero),
+            fz: keep.select(self.fz, zero),
+            m: keep.select(self.m, zero),
+        }
+    }
+
+    /// [`crate::hydro::BodyForce::from_earth_sc`]: an Earth-frame force (horizontal `fh`
+    /// forward, vertical `fv` up) at body point (x, z).
+    #[inline(always)]
+    fn from_earth(fh: F4, fv: F4, x: F4, z: F4, st: F4, ct: F4) -> Force4 {
+        let fx = fh * ct + fv * st;
+        let fz = fh * st - fv * ct;
+        Force4 {
+            fx,
+            fz,
+            m: z * fx - x * fz,
+        }
+    }
+}
+
+/// One part's immersion over lanes ([`crate::hydro::hydrostatics::Immersion`]).
+#[derive(Debug, Clone, Copy)]
+struct Immersion4 {
+    volume: F4,
+    volume_x: F4,
+    volume_z: F4,
+    wetted_area: F4,
+    waterplane: F4,
+    waterplane_x: F4,
+    waterplane_xx: F4,
+    wetted_length: F4,
+}
+
+impl Immersion4 {
+    /// The centroid (x, z), m; (0, 0) where nothing is immersed.
+    #[inline(always)]
+    fn centroid(&self) -> (F4, F4) {
+        let some = self.volume.gt(F4::splat(0.0));
+        let zero = F4::splat(0.0);
+        (
+            some.select(self.volume_x / self.volume, zero),
+            some.select(self.volume_z / self.volume, zero),
+        )
+    }
+
+    /// Buoyancy ρ g D up through the centroid (the scalar `buoyancy`).
+    #[inline(always)]
+    fn buoyancy(&self, rho_g: f64, st: F4, ct: F4) -> Force4 {
+        let (cx, cz) = self.centroid();
+        let zero = F4::splat(0.0);
+        Force4::from_earth(zero, self.volume * rho_g, cx, cz, st, ct).only(self.volume.gt(zero))
+    }
+}
+
+/// Forebody and afterbody immersions of the lanes of `wet` at the lanes' (h, θ), by the craft's
+/// tables; zero on the other lanes.
+#[inline(always)]
+fn immersions(craft: &Craft, s: &[F4; STATE_DIM], wet: M4) -> (Immersion4, Immersion4) {
+    let mut fore = [[0.0; LANES]; 8];
+    let mut aft = [[0.0; LANES]; 8];
+    for l in 0..LANES {
+        if wet.lane(l) {
+            let (f, a) = craft.tables.lookup(s[H].0[l], s[THETA].0[l]);
+            for (c, (fv, av)) in [
+                (f.volume, a.volume),
+                (f.volume_x, a.volume_x),
+                (f.volume_z, a.volume_z),
+                (f.wetted_area, a.wetted_area),
+                (f.waterplane, a.waterplane),
+                (f.waterplane_x, a.waterplane_x),
+                (f.waterplane_xx, a.waterplane_xx),
+                (f.wetted_length, a.wetted_length),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                fore[c][l] = fv;
+                aft[c][l] = av;
+            }
+        }
+    }
+    let part = |p: [[f64; LANES]; 8]| Immersion4 {
+        volume: F4(p[0]),
+        volume_x: F4(p[1]),
+        volume_z: F4(p[2]),
+        wetted_area: F4(p[3]),
+        waterplane: F4(p[4]),
+        waterplane_x: F4(p[5]),
+        waterplane_xx: F4(p[6]),
+        wetted_length: F4(p[7]),
+    };
+    (part(fore), part(aft))
+}
+
+/// Schoenherr's C_f ([`schoenherr_cf`]) at Reynolds numbers `re`, on the lanes of `on` (0 on the
+/// others).
+#[inline(always)]
+fn schoenherr(re: F4, on: M4) -> F4 {
+    F4(std::array::from_fn(|l| {
+        if on.lane(l) {
+            schoenherr_cf(re.0[l])
+        } else {
+            0.0
+        }
+    }))
+}
+
+/// Skin friction of an immersion at body speed `u` (the scalar `skin_friction`), on the lanes of
+/// `wet`.
+#[inline(always)]
+fn skin_friction(k: &WaterConstants, im: &Immersion4, u: F4, wet: M4) -> Force4 {
+    let zero = F4::splat(0.0);
+    let on = wet & im.wetted_area.gt(zero) & !u.eq(zero);
+    let re = u.abs() * im.wetted_length / k.nu;
+    let cf = schoenherr(re, on) + k.roughness;
+    let fx = -(u * (0.5 * k.rho)) * u.abs() * im.wetted_area * cf;
+    let (_, cz) = im.centroid();
+    Force4 {
+        fx,
+        fz: zero,
+        m: cz * fx,
+    }
+    .only(on)
+}
+
+/// [`crate::smooth::smoothstep`] over lanes.
+#[inline(always)]
+fn smoothstep(x: F4, lo: f64, hi: f64) -> F4 {
+    let t = ((x - lo) / (hi - lo)).clamp(0.0, 1.0);
+    t * t * (3.0 - t * 2.0)
+}
+
+/// Savitsky's deadrise correction C_Lβ = C_L0 − 0.0065 β C_L0^0.6, floored at 0, 0 where
+/// C_L0 ≤ 0 ([`crate::hydro::planing::deadrise_lift`]).
+#[inline(always)]
+fn deadrise_lift(c_l0: F4, beta_deg: f64) -> F4 {
+    let zero = F4::splat(0.0);
+    let positive = c_l0.gt(zero);
+    let safe = positive.select(c_l0, F4::splat(1.0));
+    let c = (safe - powf(safe, F4::splat(0.6)) * (0.0065 * beta_deg)).max(zero);
+    positive.select(c, zero)
+}
+
+/// Savitsky's dynamic lift term on b² with its physical limits
+/// ([`crate::hydro::planing::dynamic_lift_coefficient`]) at trim `trim_deg` and λ `lambda`.
+#[inline(always)]
+fn dynamic_lift_coefficient(trim_deg: F4, lambda: F4) -> F4 {
+    let zero = F4::splat(0.0);
+    let on = lambda.gt(zero) & trim_deg.gt(zero);
+    let trim = on.select(trim_deg, F4::splat(1.0));
+    let lam = on.select(lambda, F4::splat(1.0));
+    let k = powf(trim, F4::splat(1.1)) * 0.0120;
+    let lambda1 = validity::LAMBDA_MIN;
+    let long = lam.ge(F4::splat(lambda1));
+    let sqrt_lam = lam.sqrt();
+    // λ ≥ λ₁: Savitsky's per unit area; below, the bridge into the 2-D plate.
+    let c1 = k / lambda1.sqrt();
+    let c2 = (trim * (std::f64::consts::PI / 180.0)).max(zero) * std::f64::consts::PI;
+    let gap = (c2 - c1).max(c1 * 1e-9);
+    let m = c1 / (gap * 2.0);
+    let bridge = c1 + gap * (1.0 - powf(lam / lambda1, m));
+    let per_area = long.select(k * sqrt_lam / lam, bridge);
+    let (_, cap) = sin_cos(trim * (std::f64::consts::PI / 180.0));
+    let under = per_area.le(cap);
+    let c = under.select(long.select(k * sqrt_lam, lam * per_area), lam * cap);
+    on.select(c, zero)
+}
+
+/// The forebody's planing forces (the scalar `planing_forebody`): (pressure, friction), body
+/// axes about the CG, zero on lanes with no wetted planing surface. `speed` is the forward
+/// speed over the water, `vh` the upward one, m/s.
+#[inline(always)]
+fn planing_forebody(k: &WaterConstants, s: &[F4; STATE_DIM], speed: F4, vh: F4, st: F4, ct: F4) -> (Force4, Force4) {
+    use std::f64::consts::PI;
+    let zero = F4::splat(0.0);
+    let deg = 180.0 / PI;
+    let (step_x, step_z) = k.step;
+    let draft = -((s[H] + st * step_x) - ct * step_z);
+    let tau = (s[THETA] + k.bottom_angle).max(F4::splat(validity::TRIM_MIN_DEG * (PI / 180.0)));
+    let (sin_trim, cos_trim) = sin_cos(tau);
+    // wetted_lengths_at (τ ≥ the validity minimum > 0 here, so only the draft can give none).
+    let xs = (cos_trim * (k.beam * k.tan_deadrise)) / (sin_trim * PI);
+    let drafted = draft.gt(zero);
+    let lk = drafted.select(draft / sin_trim, zero);
+    let lc = drafted.select((lk - xs).max(zero), zero);
+    let lk = lk.min(F4::splat(k.forebody_length));
+    let lc = lc.min(lk);
+    // wetted_beam_at: the beam with the chines wet, the spray root's width with them dry.
+    let beam = lk
+        .le(zero)
+        .select(zero, xs.gt(lk).select(lk * k.beam / xs, F4::splat(k.beam)));
+    let surface = lk.gt(zero) & beam.gt(zero);
+    let beam = surface.select(beam, F4::splat(1.0));
+    let lambda = (lk + lc) / (beam * 2.0);
+    let (sb, cb) = k.bottom_sin_cos;
+    let x_mid = lk * (0.5 * cb) + step_x;
+    let v_up = vh + s[Q] * x_mid * ct;
+    let heave_angle_deg = atan2(-v_up, speed.max(F4::splat(1.0))) * deg;
+    let trim_deg = tau * deg;
+    let shuford_share = 1.0 - smoothstep(trim_deg, SHUFORD_TRIM_DEG - 1.0, SHUFORD_TRIM_DEG + 1.0);
+
+    // savitsky_blended on the wetted beam.
+    let b = beam;
+    let v = speed.max(zero);
+    let cv = (v / (b * k.g).sqrt()).clamp(validity::CV_MIN, validity::CV_MAX);
+    let tau_s = trim_deg.clamp(validity::TRIM_MIN_DEG, validity::TRIM_MAX_DEG);
+    let lam_s = lambda.clamp(0.0, validity::LAMBDA_MAX);
+    let surface = surface & lam_s.gt(zero);
+    let tau11 = powf(tau_s, F4::splat(1.1));
+    let tau_dyn = (tau_s + heave_angle_deg).clamp(0.0, validity::TRIM_MAX_DEG);
+    let q_b2 = v * (0.5 * k.rho) * v * b * b;
+    let c_dyn = dynamic_lift_coefficient(tau_dyn, lam_s);
+    let lambda25 = lam_s * lam_s * lam_s.sqrt();
+    let c_buo = tau11 * 0.0055 * lambda25 / (cv * cv);
+    let c_l0 = c_dyn + c_buo;
+    let c_lbeta = deadrise_lift(c_l0, k.beta_deg);
+    let reduction = c_l0.gt(zero).select(c_lbeta / c_l0, zero);
+    let lift_dynamic = q_b2 * c_dyn * reduction;
+    let savitsky_buoyant = b * b * b * (0.5 * k.rho * k.g) * tau11 * 0.0055 * lambda25 * reduction;
+    // Shuford's prism at low trim, on the wetted lengths held to λ ≤ LAMBDA_MAX.
+    let lam_c = lambda.min(F4::splat(validity::LAMBDA_MAX)) / lambda;
+    let (lk_c, lc_c) = (lk * lam_c, lc * lam_c);
+    let tan_trim = sin_trim / cos_trim;
+    let vol = b * 0.5 * lc_c * lc_c * tan_trim + b * b * k.tan_deadrise * (lk_c + lc_c * 2.0) / 12.0;
+    let shuford = vol * (k.rho * k.g) * cos_trim;
+    let lift_buoyant = shuford_share.gt(zero).select(
+        (1.0 - shuford_share) * savitsky_buoyant + shuford_share * shuford,
+        savitsky_buoyant,
+    );
+    let lift = lift_dynamic + lift_buoyant;
+    let cp_from_step = lift.gt(zero).select(
+        lam_s * b * (lift_dynamic * 0.75 + lift_buoyant / 3.0) / lift,
+        lam_s * 0.75 * b,
+    );
+    let (sin_tau, cos_tau) = sin_cos(tau_s * (PI / 180.0));
+    let c_ld_beta = deadrise_lift(c_dyn, k.beta_deg);
+    let vm = v * (1.0 - c_ld_beta / (lam_s * cos_tau)).max(zero).sqrt();
+    let re = vm * lam_s * b / k.nu;
+    let cf = schoenherr(re, surface) + k.roughness;
+    let d_f = vm * (0.5 * k.rho) * vm * lam_s * b * b * cf / k.cos_beta;
+    let pressure_drag = lift * sin_tau / cos_tau;
+    let friction_drag = d_f / cos_tau;
+
+    let x_cp = cp_from_step * cb + step_x;
+    let z_cp = step_z - cp_from_step * sb;
+    let pressure = Force4::from_earth(-pressure_drag, lift, x_cp, z_cp, st, ct);
+    let friction = Force4::from_earth(-friction_drag, zero, x_cp, z_cp, st, ct);
+    (pressure.only(surface), friction.only(surface))
+}
+
+/// The water forces on the lanes `s` (sinθ, cosθ given) whose lowest keel corner is `low` m
+/// above the calm water: buoyancy + planing + friction + damping (the scalar
+/// `HydroForces::total`), zero on lanes clear of the water.
+#[inline(always)]
+pub fn forces(k: &WaterConstants, s: &[F4; STATE_DIM], st: F4, ct: F4, low: F4) -> Force4 {
+    let zero = F4::splat(0.0);
+    let wet = low.lt(zero);
+    if !wet.any() {
+        return Force4::ZERO;
+    }
+    let vx = s[U] * ct + s[W] * st;
+    let vh = s[U] * st - s[W] * ct;
+    let cv = vx.max(zero) / k.sqrt_g_beam;
+    let trim_deg = (s[THETA] + k.bottom_angle) * (180.0 / std::f64::consts::PI);
+    let (fore, aft) = immersions(&k.craft, s, wet);
+    let displaced = fore.volume + aft.volume;
+
+    // Damping over the whole waterplane.
+    let wp_area = fore.waterplane + aft.waterplane;
+    let wp_x = fore.waterplane_x + aft.waterplane_x;
+    let wp_xx = fore.waterplane_xx + aft.waterplane_xx;
+    let f_up = -((wp_area * vh + wp_x * s[Q] * ct) * k.damping);
+    let m_damp = -((wp_x * vh * ct + wp_xx * s[Q] * ct * ct) * k.damping);
+    let damping = Force4 {
+        fx: f_up * st,
+        fz: -f_up * ct,
+        m: m_damp,
+    };
+
+    let rho_g = k.rho * k.g;
+    let w = smoothstep(cv, PLANING_CV_BLEND.0, PLANING_CV_BLEND.1)
+        * smoothstep(trim_deg, PLANING_TRIM_BLEND_DEG.0, PLANING_TRIM_BLEND_DEG.1);
+    let displacement_share = 1.0 - w;
+    let buoyancy = aft
+        .buoyancy(rho_g, st, ct)
+        .plus(fore.buoyancy(rho_g, st, ct).scaled(displacement_share));
+    let mut friction =
+        skin_friction(k, &aft, s[U], wet).plus(skin_friction(k, &fore, s[U], wet).scaled(displacement_share));
+    if let Some(rr) = &k.craft.residuary {
+        let blending = wet & w.lt(F4::splat(1.0));
+        if blending.any() {
+            let r = F4(std::array::from_fn(|l| {
+                if blending.lane(l) {
+                    rr.force(vx.0[l].abs(), displaced.0[l], k.rho, k.g)
+                } else {
+                    0.0
+                }
+            })) * displacement_share;
+            let fx = -(r * s[U].signum());
+            let wp_volume = displaced;
+            let wp_volume_z = fore.volume_z + aft.volume_z;
+            let cz = wp_volume.gt(zero).select(wp_volume_z / wp_volume, zero);
+            friction = friction.plus(
+                Force4 {
+                    fx,
+                    fz: zero,
+                    m: cz * fx,
+                }
+                .only(blending),
+            );
+        }
+    }
+    let planes = wet & w.gt(zero);
+    let mut planing = Force4::ZERO;
+    if planes.any() {
+        let (p, f) = planing_forebody(k, s, vx, vh, st, ct);
+        planing = p.scaled(w).only(planes);
+        friction = friction.plus(f.scaled(w).only(planes));
+    }
+    buoyancy.plus(planing).plus(friction).plus(damping).only(wet)
+}
