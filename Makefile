@@ -59,6 +59,10 @@ train: build
 		--out models/WiSE-GroundEffectRough-v0 --torch-threads 1
 	$(PY) training/train.py --task WiSE-Landing-v0 --algo ppo --config training/configs/ppo.yml \
 		--out models/WiSE-Landing-v0 --torch-threads 1
+	$(PY) training/train.py --task WiSE-TakeOffRough-v0 --algo ppo --config training/configs/takeoff_rough_stage1.yml \
+		--out runs/takeoff-rough-stage1 --seed 3 --threads 1 --torch-threads 1 --no-progress
+	$(PY) training/train.py --task WiSE-TakeOffRough-v0 --algo ppo --config training/configs/takeoff_rough_stage2.yml \
+		--out models/WiSE-TakeOffRough-v0 --seed 4 --threads 1 --torch-threads 1 --no-progress
 
 ## scores: the README's harness table (256 episodes, seeds 10000+), then the learning results over
 ## five training seeds (IQM with 95 % stratified-bootstrap intervals; runs kept in runs/multiseed*);

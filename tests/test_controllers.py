@@ -198,6 +198,22 @@ def test_shipped_takeoff_v1_model_learned_from_scratch_beats_the_pid() -> None:
     assert score.mean_return > pid.mean_return
 
 
+def test_shipped_rough_takeoff_model_beats_the_pid_at_sea_state_0() -> None:
+    task = "WiSE-TakeOffRough-v0"
+    model = MODELS / task / "model.zip"
+    assert model.exists(), f"no shipped model at {model}"
+    # Fine-tuned from the calm take-off v1's policy (README: the two stages).
+    record = json.loads((MODELS / task / "training.json").read_text())
+    assert record["task"] == task and record["init_from"] is not None and record["kept"] == "best"
+    # The suite's episodes at sea state 0 (64, seed 10 000).
+    score = evaluate(task, str(model), episodes=64, seed=10_000, sea_state=0)
+    pid = evaluate(task, "pid", episodes=64, seed=10_000, sea_state=0)
+    assert score.success_rate > pid.success_rate, (score, pid)
+    # It settles in the band seconds sooner and so is paid more.
+    assert score.success_time_s < pid.success_time_s - 3.0
+    assert score.mean_return > pid.mean_return
+
+
 @pytest.mark.parametrize("algo", ["ppo", "sac"])
 def test_train_script_runs_end_to_end(tmp_path: Path, algo: str) -> None:
     out = tmp_path / "run"
