@@ -7,7 +7,8 @@
 # episodes per sea state from seed 10 000 (README, WiSE-TakeOffRough-v0;
 # benchmarks/sea_state_takeoff_rough.md): 27 / 25 / 22 / 0 % success at sea states 0-3 with no
 # crash up to sea state 2, against the PID's 21 / 18 / 16 / 0 %; 43.6-43.8 s to success against
-# 47.4-47.9 s.
+# 47.4-47.9 s. On the task as drawn (sea state 0-3), 256 episodes from seed 10 000: 19.9 % success
+# against the PID's 11.7 %.
 #
 #   python training/train.py --task WiSE-TakeOffRough-v0 --algo ppo \
 #       --config training/configs/takeoff_rough_stage2.yml --out models/WiSE-TakeOffRough-v0 \
