@@ -129,32 +129,41 @@ fn compare(kernel: &[CraftOutput], scalar: &[CraftOutput]) -> (f64, f64) {
     (worst, differ as f64 / kernel.len() as f64)
 }
 
-fn kernel_and_scalar_agree(name: &str) {
-    let cfg = task(name);
+/// Runs `cfg` for `steps` steps of `act` with the kernel and on the scalar path, 48 craft on 2
+/// threads, and asserts that they agree to [`TOL`] and that more than `traces` of the outputs
+/// differ in their bits (the kernel did run: its transcendental functions leave ulp-level traces).
+/// Returns the scalar path's outputs.
+fn kernel_and_scalar_agree(
+    label: &str,
+    cfg: &TaskConfig,
+    steps: usize,
+    act: fn(usize, usize) -> [f64; 2],
+    traces: f64,
+) -> Vec<CraftOutput> {
     let n = 48;
-    let kernel = run(&cfg, n, 2, true);
-    let scalar = run(&cfg, n, 2, false);
+    let kernel = run_with(cfg, n, 2, true, steps, act);
+    let scalar = run_with(cfg, n, 2, false, steps, act);
     let (worst, differ) = compare(&kernel, &scalar);
     let ends = kernel.iter().filter(|o| o.terminated || o.truncated).count();
     println!(
-        "{name}: {} craft-steps, {ends} episode ends, largest relative difference {worst:e}, \
+        "{label}: {} craft-steps, {ends} episode ends, largest relative difference {worst:e}, \
          {:.1} % of the outputs not bit-identical",
         kernel.len(),
         100.0 * differ
     );
-    assert!(worst <= TOL, "{name}: {worst:e}");
-    // The kernel did run: its transcendental functions leave ulp-level traces.
-    assert!(differ > 0.05, "{name}: the kernel path left no trace ({differ})");
+    assert!(worst <= TOL, "{label}: {worst:e}");
+    assert!(differ > traces, "{label}: the kernel path left no trace ({differ})");
+    scalar
 }
 
 #[test]
 fn ground_effect_episodes_agree_with_the_scalar_path() {
-    kernel_and_scalar_agree("ground_effect");
+    kernel_and_scalar_agree("ground_effect", &task("ground_effect"), STEPS, action, 0.05);
 }
 
 #[test]
 fn airborne_takeoff_episodes_agree_with_the_scalar_path() {
-    kernel_and_scalar_agree("takeoff_v1");
+    kernel_and_scalar_agree("takeoff_v1", &task("takeoff_v1"), STEPS, action, 0.05);
 }
 
 #[test]
@@ -163,27 +172,17 @@ fn takeoff_episodes_from_rest_agree_with_the_scalar_path() {
     // every craft through the kernel's wet equations, then the climb of those that lift off.
     let cfg = TaskConfig::load("takeoff_v1").unwrap();
     let (n, steps) = (48, 1000);
-    let kernel = run_with(&cfg, n, 2, true, steps, takeoff_action);
-    let scalar = run_with(&cfg, n, 2, false, steps, takeoff_action);
-    let (worst, differ) = compare(&kernel, &scalar);
+    let scalar = kernel_and_scalar_agree("take-off from rest", &cfg, steps, takeoff_action, 0.5);
     // Which craft left the water at some point (the observed hull clearance 5 cm or more).
     let clearance = OBS_NAMES.iter().position(|&name| name == "hull_clearance").unwrap();
     let lifted = (0..n)
         .filter(|&i| (0..steps).any(|k| scalar[k * n + i].obs[clearance] * OBS_SCALES[clearance] > 0.05))
         .count();
-    let ends = kernel.iter().filter(|o| o.terminated || o.truncated).count();
-    println!(
-        "take-off from rest: {} craft-steps, {lifted} of {n} craft off the water, {ends} episode ends, \
-         largest relative difference {worst:e}, {:.1} % of the outputs not bit-identical",
-        kernel.len(),
-        100.0 * differ
-    );
+    println!("take-off from rest: {lifted} of {n} craft off the water");
     assert!(
         lifted >= n / 8 && lifted < n,
         "the spread of elevators covers stuck and flying craft: {lifted}"
     );
-    assert!(worst <= TOL, "take-off from rest: {worst:e}");
-    assert!(differ > 0.5, "the kernel path left no trace on the water ({differ})");
 }
 
 #[test]

@@ -4,11 +4,11 @@
 
 mod common;
 
+use common::kernel::{assert_lane_close, block, clearance, lane, scalar_step};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use wise_core::integrator::rk4_step;
-use wise_core::kernel::{FlightKernel, Isa, LaneBlock, LANES};
-use wise_core::state::{state, Controls, StateVector, STATE_NAMES, THETA};
+use wise_core::kernel::{FlightKernel, Isa, LANES};
+use wise_core::state::{state, Controls, StateVector};
 use wise_core::{Craft, Environment, HydroMethod, Model};
 
 /// Largest difference allowed between the kernel and the scalar path after one control step, per
@@ -20,22 +20,6 @@ const TOL: f64 = 1e-9;
 
 const DT: f64 = 0.025;
 const SUBSTEPS: usize = 2;
-
-/// The scalar reference: `substeps` RK4 steps of the calm, nominal craft (what the engine's
-/// scalar `advance` does for such a craft).
-fn scalar(model: &Model, s: &StateVector, c: &Controls, dt: f64, substeps: usize) -> StateVector {
-    let mut y = *s;
-    for _ in 0..substeps {
-        y = rk4_step(|x| model.derivatives(x, c), &y, dt);
-    }
-    y
-}
-
-/// Lowest keel corner's height above the water at state `s`, m.
-fn clearance(model: &Model, s: &StateVector) -> f64 {
-    let (st, ct) = s[THETA].sin_cos();
-    wise_core::hydro::hull::lowest_point_height(&model.craft.keel_corners, s[1], st, ct)
-}
 
 /// A random flight state of the ground-effect and climb envelope (and beyond: deep stall, fast
 /// pitching, idle and full throttle), hull at least 0.5 m clear at the start.
@@ -62,17 +46,6 @@ fn flight_state(model: &Model, rng: &mut ChaCha8Rng) -> (StateVector, Controls) 
     }
 }
 
-fn block(states: &[StateVector], controls: &[Controls]) -> LaneBlock {
-    LaneBlock::gather(
-        std::array::from_fn(|l| &states[l]),
-        std::array::from_fn(|l| (controls[l].throttle, controls[l].elevator)),
-    )
-}
-
-fn lane(y: &[wise_core::kernel::F4; 8], l: usize) -> StateVector {
-    StateVector::from_fn(|j, _| y[j].0[l])
-}
-
 /// The kernel's step of many random flight states against the scalar path, for every hydro
 /// method (all give zero water forces off the water) and both thrust laws.
 fn kernel_matches_scalar_on(model: &Model, seed: u64) -> f64 {
@@ -84,7 +57,7 @@ fn kernel_matches_scalar_on(model: &Model, seed: u64) -> f64 {
         let (states, controls): (Vec<_>, Vec<_>) = (0..LANES).map(|_| flight_state(model, &mut rng)).unzip();
         let (y, good) = kernel.step(&block(&states, &controls), DT, SUBSTEPS);
         for l in 0..LANES {
-            let expected = scalar(model, &states[l], &controls[l], DT, SUBSTEPS);
+            let expected = scalar_step(model, &states[l], &controls[l], DT, SUBSTEPS);
             if !good[l] {
                 // Only a lane whose hull came within the margin of the water may be refused.
                 assert!(
@@ -95,20 +68,13 @@ fn kernel_matches_scalar_on(model: &Model, seed: u64) -> f64 {
                 continue;
             }
             kept += 1;
-            let got = lane(&y, l);
-            for j in 0..8 {
-                let err = (got[j] - expected[j]).abs() / expected[j].abs().max(1.0);
-                worst = worst.max(err);
-                assert!(
-                    err <= TOL,
-                    "{}: kernel {} scalar {} (relative {err:e}) from {:?} under {:?}",
-                    STATE_NAMES[j],
-                    got[j],
-                    expected[j],
-                    states[l],
-                    controls[l]
-                );
-            }
+            worst = worst.max(assert_lane_close(
+                &lane(&y, l),
+                &expected,
+                TOL,
+                &states[l],
+                &controls[l],
+            ));
         }
     }
     assert!(kept > 1900, "the kernel kept only {kept} of 2000 flight lanes");
@@ -156,7 +122,7 @@ fn a_lane_that_reaches_the_water_is_refused_and_the_others_are_not() {
     let (y, good) = kernel.step(&block(&states, &controls), DT, SUBSTEPS);
     assert_eq!(good, [true, true, false, true]);
     // The scalar path meets the water there: its step differs from the dry equations'.
-    let wet = scalar(&model, &states[2], &controls[2], DT, SUBSTEPS);
+    let wet = scalar_step(&model, &states[2], &controls[2], DT, SUBSTEPS);
     assert_ne!(lane(&y, 2), wet);
     // A lane already on the water is refused too.
     states[0] = model.craft.rest_state();

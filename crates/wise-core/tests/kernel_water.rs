@@ -7,13 +7,13 @@
 
 mod common;
 
+use common::kernel::{assert_lane_close, block, clearance, lane, scalar_step};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use wise_core::hydro::{hull::lowest_point_height, hydro_forces_sc, HydroForces};
-use wise_core::integrator::rk4_step;
+use wise_core::hydro::{hydro_forces_sc, HydroForces};
 use wise_core::kernel::water::{forces, WaterConstants};
-use wise_core::kernel::{FlightKernel, LaneBlock, F4, LANES};
-use wise_core::state::{state, Controls, StateVector, H, STATE_NAMES, THETA};
+use wise_core::kernel::{FlightKernel, F4, LANES};
+use wise_core::state::{state, Controls, StateVector, H, THETA};
 use wise_core::{HydroMethod, Model};
 
 /// Largest difference allowed between the kernel's water force and the scalar one, as a share of
@@ -28,19 +28,6 @@ const TOL: f64 = 1e-9;
 
 const DT: f64 = 0.025;
 const SUBSTEPS: usize = 2;
-
-fn scalar_step(model: &Model, s: &StateVector, c: &Controls) -> StateVector {
-    let mut y = *s;
-    for _ in 0..SUBSTEPS {
-        y = rk4_step(|x| model.derivatives(x, c), &y, DT);
-    }
-    y
-}
-
-fn clearance(model: &Model, s: &StateVector) -> f64 {
-    let (st, ct) = s[THETA].sin_cos();
-    lowest_point_height(&model.craft.keel_corners, s[H], st, ct)
-}
 
 /// A random state of a take-off's water run, hull in the water: from the static float to the
 /// hull nearly clear, at rest to beyond lift-off speed, trimmed nose down to well nose up,
@@ -67,17 +54,6 @@ fn wet_state(model: &Model, rng: &mut ChaCha8Rng) -> (StateVector, Controls) {
             return (s, c);
         }
     }
-}
-
-fn block(states: &[StateVector], controls: &[Controls]) -> LaneBlock {
-    LaneBlock::gather(
-        std::array::from_fn(|l| &states[l]),
-        std::array::from_fn(|l| (controls[l].throttle, controls[l].elevator)),
-    )
-}
-
-fn lane(y: &[F4; 8], l: usize) -> StateVector {
-    StateVector::from_fn(|j, _| y[j].0[l])
 }
 
 /// How many of the states met each part of the model: (displacement, blend, planing, Shuford's
@@ -183,21 +159,14 @@ fn kernel_step_on_the_water_matches_the_scalar_step() {
         let (y, good) = kernel.step(&block(&states, &controls), DT, SUBSTEPS);
         assert_eq!(good, [true; LANES], "every wet lane is kept: {states:?}");
         for l in 0..LANES {
-            let expected = scalar_step(&model, &states[l], &controls[l]);
-            let got = lane(&y, l);
-            for j in 0..8 {
-                let err = (got[j] - expected[j]).abs() / expected[j].abs().max(1.0);
-                worst = worst.max(err);
-                assert!(
-                    err <= TOL,
-                    "{}: kernel {} scalar {} ({err:e}) from {:?} under {:?}",
-                    STATE_NAMES[j],
-                    got[j],
-                    expected[j],
-                    states[l],
-                    controls[l]
-                );
-            }
+            let expected = scalar_step(&model, &states[l], &controls[l], DT, SUBSTEPS);
+            worst = worst.max(assert_lane_close(
+                &lane(&y, l),
+                &expected,
+                TOL,
+                &states[l],
+                &controls[l],
+            ));
         }
     }
     println!("one control step on the water: largest relative difference {worst:e}");
@@ -247,7 +216,7 @@ fn only_the_planing_hull_is_taken_on_the_water() {
         let kernel = FlightKernel::new(&model).unwrap();
         assert_eq!(kernel.constants().covers_water(), water, "{method:?}");
         assert_eq!(
-            kernel.constants().takes(&rest),
+            kernel.constants().regime(&rest).is_some(),
             water,
             "{method:?} at rest on the water"
         );

@@ -8,7 +8,7 @@ use super::StartDistribution;
 use crate::dynamics::{ForceBreakdown, Model};
 use crate::error::{Result, WiseError};
 use crate::integrator::rk4_step;
-use crate::kernel::{FlightKernel, Isa, LaneBlock, LANES};
+use crate::kernel::{FlightKernel, Isa, LaneBlock, Regime, LANES};
 use crate::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
 use crate::variation::{RandomizeConfig, Variation};
 use crate::weather::{air_relative_velocity, Weather, WeatherConfig};
@@ -275,32 +275,31 @@ struct Stepper<'a> {
 }
 
 impl Stepper<'_> {
-    /// Whether craft `k` of `b` goes to the kernel: it is on and covers the model, and the craft
-    /// is not held, in calm weather, the file's craft, and a state the kernel takes
-    /// ([`crate::kernel::FlightConstants::takes`]: any with the `planing` hull, otherwise one
-    /// clear of the water). Its own state decides, nothing else.
-    fn goes_to_kernel(&self, b: &Block<'_>, k: usize) -> bool {
-        self.kernel.is_some_and(|kernel| {
-            !b.faulted[k]
-                && b.weather[k].is_calm()
-                && b.variations[k].is_nominal()
-                && kernel.constants().takes(&b.states[k])
-        })
+    /// The kernel's group of craft `k` of `b`, `None` when it does not go to the kernel: the
+    /// kernel is on and covers the model, and the craft is not held, in calm weather, the file's
+    /// craft, and in a state the kernel takes ([`crate::kernel::FlightConstants::regime`]: any
+    /// with the `planing` hull, otherwise one clear of the water). Its own state decides,
+    /// nothing else.
+    fn kernel_group(&self, b: &Block<'_>, k: usize) -> Option<Regime> {
+        let kernel = self.kernel?;
+        if b.faulted[k] || !b.weather[k].is_calm() || !b.variations[k].is_nominal() {
+            return None;
+        }
+        kernel.constants().regime(&b.states[k])
     }
 
     /// Advance every craft `k` of `b` with `controls[k]` given: those the kernel takes four at a
-    /// time, grouped by regime (craft starting on the water apart from those clear of it, so that
-    /// a group of flying craft skips the water's equations), each group's last padded with copies
-    /// of its first lane, whose results are dropped; the others, and any lane the kernel refuses,
-    /// by [`CraftMut::advance`].
+    /// time, grouped by [`Regime`] (craft starting on the water apart from those clear of it, so
+    /// that a group of flying craft skips the water's equations), each group's last padded with
+    /// copies of its first lane, whose results are dropped; the others, and any lane the kernel
+    /// refuses, by [`CraftMut::advance`].
     fn advance(&self, b: &mut Block<'_>, controls: &[Option<Controls>]) {
-        // groups[0]: clear of the water; groups[1]: on it.
         let mut groups = [[0usize; LANES]; 2];
         let mut used = [0usize; 2];
         for (k, c) in controls.iter().enumerate() {
             let Some(c) = c else { continue };
-            if self.goes_to_kernel(b, k) {
-                let r = usize::from(!self.kernel.expect("a kernel").constants().starts_clear(&b.states[k]));
+            if let Some(regime) = self.kernel_group(b, k) {
+                let r = regime as usize;
                 groups[r][used[r]] = k;
                 used[r] += 1;
                 if used[r] == LANES {
@@ -311,9 +310,9 @@ impl Stepper<'_> {
                 b.craft(k).advance(self.model, c, self.dt, self.substeps);
             }
         }
-        for r in 0..2 {
-            if used[r] > 0 {
-                self.advance_group(b, &groups[r], used[r], controls);
+        for (group, &n) in groups.iter().zip(&used) {
+            if n > 0 {
+                self.advance_group(b, group, n, controls);
             }
         }
     }

@@ -27,9 +27,12 @@ pub struct Immersion {
 }
 
 impl Immersion {
-    const CHANNELS: usize = 8;
+    /// Number of its entries.
+    pub(crate) const CHANNELS: usize = 8;
 
-    fn to_array(self) -> [f64; Self::CHANNELS] {
+    /// Its entries in field order (volume, volume_x, volume_z, wetted_area, waterplane,
+    /// waterplane_x, waterplane_xx, wetted_length).
+    pub(crate) fn to_array(self) -> [f64; Self::CHANNELS] {
         [
             self.volume,
             self.volume_x,

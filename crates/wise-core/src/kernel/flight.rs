@@ -31,6 +31,16 @@ pub const CLEARANCE_MARGIN: f64 = 1e-6;
 /// Lowest airspeed used for rate terms, m/s (as in [`crate::aero::analytic`]).
 const MIN_RATE_AIRSPEED: f64 = 1.0;
 
+/// Where a craft starts its step, for grouping craft into lanes: the kernel's groups of flying
+/// craft skip the water's equations, so wet and flying craft are kept apart.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Regime {
+    /// The hull clear of the water by [`CLEARANCE_MARGIN`].
+    Clear = 0,
+    /// The hull in the water (or within the margin of it).
+    Wet = 1,
+}
+
 /// Everything about a craft in its surroundings that the flight equations need, hoisted out of
 /// the lanes once per engine.
 #[derive(Debug, Clone)]
@@ -117,11 +127,19 @@ impl FlightConstants {
         self.water.is_some()
     }
 
-    /// Whether the kernel takes the scalar state `s`: every state when it covers the water,
-    /// otherwise those that start clear of it (the engine's test of which craft to give it).
+    /// Which of the kernel's groups the scalar state `s` joins: [`Regime::Clear`] when it starts
+    /// clear of the water, [`Regime::Wet`] otherwise when the kernel covers the water, `None` when
+    /// the kernel does not take it (the engine's test of which craft to give it, and how to group
+    /// them).
     #[inline]
-    pub fn takes(&self, s: &StateVector) -> bool {
-        self.covers_water() || self.starts_clear(s)
+    pub fn regime(&self, s: &StateVector) -> Option<Regime> {
+        if self.starts_clear(s) {
+            Some(Regime::Clear)
+        } else if self.covers_water() {
+            Some(Regime::Wet)
+        } else {
+            None
+        }
     }
 }
 

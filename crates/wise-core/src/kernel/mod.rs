@@ -19,5 +19,5 @@ pub mod math;
 pub mod water;
 
 pub use dispatch::{FlightKernel, Isa};
-pub use flight::{FlightConstants, LaneBlock, CLEARANCE_MARGIN};
+pub use flight::{FlightConstants, LaneBlock, Regime, CLEARANCE_MARGIN};
 pub use lanes::{F4, LANES, M4};

@@ -18,6 +18,7 @@ use super::math::{atan2, powf, sin_cos};
 use crate::craft::Craft;
 use crate::dynamics::Model;
 use crate::hydro::friction::schoenherr_cf;
+use crate::hydro::hydrostatics::Immersion;
 use crate::hydro::planing::{validity, SHUFORD_TRIM_DEG};
 use crate::hydro::{damping_coefficient, HydroMethod, PLANING_CV_BLEND, PLANING_TRIM_BLEND_DEG};
 use crate::state::{H, Q, STATE_DIM, THETA, U, W};
@@ -189,30 +190,18 @@ impl Immersion4 {
 /// tables; zero on the other lanes.
 #[inline(always)]
 fn immersions(craft: &Craft, s: &[F4; STATE_DIM], wet: M4) -> (Immersion4, Immersion4) {
-    let mut fore = [[0.0; LANES]; 8];
-    let mut aft = [[0.0; LANES]; 8];
+    let mut fore = [[0.0; LANES]; Immersion::CHANNELS];
+    let mut aft = [[0.0; LANES]; Immersion::CHANNELS];
     for l in 0..LANES {
         if wet.lane(l) {
             let (f, a) = craft.tables.lookup(s[H].0[l], s[THETA].0[l]);
-            for (c, (fv, av)) in [
-                (f.volume, a.volume),
-                (f.volume_x, a.volume_x),
-                (f.volume_z, a.volume_z),
-                (f.wetted_area, a.wetted_area),
-                (f.waterplane, a.waterplane),
-                (f.waterplane_x, a.waterplane_x),
-                (f.waterplane_xx, a.waterplane_xx),
-                (f.wetted_length, a.wetted_length),
-            ]
-            .into_iter()
-            .enumerate()
-            {
+            for (c, (fv, av)) in f.to_array().into_iter().zip(a.to_array()).enumerate() {
                 fore[c][l] = fv;
                 aft[c][l] = av;
             }
         }
     }
-    let part = |p: [[f64; LANES]; 8]| Immersion4 {
+    let part = |p: [[f64; LANES]; Immersion::CHANNELS]| Immersion4 {
         volume: F4(p[0]),
         volume_x: F4(p[1]),
         volume_z: F4(p[2]),
@@ -430,9 +419,10 @@ pub fn forces(k: &WaterConstants, s: &[F4; STATE_DIM], st: F4, ct: F4, low: F4) 
                 }
             })) * displacement_share;
             let fx = -(r * s[U].signum());
-            let wp_volume = displaced;
-            let wp_volume_z = fore.volume_z + aft.volume_z;
-            let cz = wp_volume.gt(zero).select(wp_volume_z / wp_volume, zero);
+            // The depth of the whole immersion's centroid (the scalar `wp.centroid()`).
+            let cz = displaced
+                .gt(zero)
+                .select((fore.volume_z + aft.volume_z) / displaced, zero);
             friction = friction.plus(
                 Force4 {
                     fx,

@@ -1,6 +1,8 @@
 //! Shared helpers of the integration tests.
 #![allow(dead_code)]
 
+pub mod kernel;
+
 use std::sync::Arc;
 
 use wise_core::{Craft, Environment, HydroMethod, Model};
