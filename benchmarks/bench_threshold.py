@@ -6,7 +6,7 @@ The PID's actions are recorded once at the largest N (``bench_envs.record``) and
 the first N of those craft, so each row is the same episodes. Medians of repeats, µs per
 control step of the whole batch.
 
-    python benchmarks/bench_threshold.py [--sizes 1,2,4,8,16,32,64,128] [--repeats 15]
+    python benchmarks/bench_threshold.py [--sizes 1,2,4,8,16,24,32,48,64,96,128] [--repeats 15]
         [--tasks ground_effect,takeoff_v1] [--markdown FILE]
 """
 
@@ -34,7 +34,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(
         description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
     )
-    parser.add_argument("--sizes", default="1,2,4,8,16,32,64,128")
+    parser.add_argument("--sizes", default="1,2,4,8,16,24,32,48,64,96,128")
     parser.add_argument("--repeats", type=int, default=15)
     parser.add_argument("--tasks", default="ground_effect,takeoff_v1")
     parser.add_argument("--binary", type=Path, default=ROOT / "target/release/examples/task_replay")

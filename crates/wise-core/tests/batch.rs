@@ -48,14 +48,15 @@ fn trajectories_do_not_depend_on_threads_or_batch_size() {
 
 #[test]
 fn a_small_batch_on_the_pool_equals_it_on_the_calling_thread() {
-    // Below the serial threshold by default; forced onto two threads, in items of 1-2 craft.
+    // Below the serial threshold by default (calm craft of the file: the kernel's); forced onto
+    // two threads, in items of 1-2 craft.
     for n in [2, 5, 8, 13] {
         let mut serial = engine(n, 2, 3);
         let mut pooled = engine(n, 2, 3);
         pooled.set_serial_below(1);
         assert_eq!(
             (serial.serial_below(), pooled.serial_below()),
-            (wise_core::batch::SERIAL_BELOW, 1)
+            (wise_core::batch::SERIAL_BELOW_KERNEL, 1)
         );
         for e in [&mut serial, &mut pooled] {
             e.reset_sampled(None).unwrap();

@@ -426,3 +426,26 @@ fn bad_weather_is_refused_with_its_name() {
     let parsed: Result<WeatherConfig, _> = toml::from_str("[sea]\nsea_state = 2\nswell = 1\n");
     assert!(parsed.unwrap_err().to_string().contains("swell"));
 }
+
+#[test]
+fn the_default_serial_threshold_follows_the_path_the_craft_take() {
+    use wise_core::batch::{SERIAL_BELOW, SERIAL_BELOW_KERNEL};
+    // The kernel's craft-steps are cheaper, so the pool pays from more craft.
+    const { assert!(SERIAL_BELOW < SERIAL_BELOW_KERNEL) };
+    let mut calm = engine(HydroMethod::Planing, 8, 2, None);
+    assert!(calm.kernel_isa().is_some());
+    assert_eq!(calm.serial_below(), SERIAL_BELOW_KERNEL);
+    calm.set_kernel(false);
+    assert_eq!(calm.serial_below(), SERIAL_BELOW, "the scalar path");
+    let rough = engine(HydroMethod::Planing, 8, 2, Some(rough()));
+    assert!(
+        rough.kernel_isa().is_some(),
+        "on, though craft in waves take the scalar path"
+    );
+    assert_eq!(rough.serial_below(), SERIAL_BELOW, "craft in weather");
+    calm.set_kernel(true);
+    calm.set_serial_below(5);
+    assert_eq!(calm.serial_below(), 5, "given, whatever the path");
+    calm.set_kernel(false);
+    assert_eq!(calm.serial_below(), 5);
+}

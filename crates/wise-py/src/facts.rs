@@ -5,7 +5,9 @@
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use wise_core::batch::{DEFAULT_DT, DEFAULT_SUBSTEPS, MAX_CRAFT, MAX_SUBSTEPS, MAX_THREADS, SERIAL_BELOW};
+use wise_core::batch::{
+    DEFAULT_DT, DEFAULT_SUBSTEPS, MAX_CRAFT, MAX_SUBSTEPS, MAX_THREADS, SERIAL_BELOW, SERIAL_BELOW_KERNEL,
+};
 use wise_core::craft::presets;
 use wise_core::hydro::{regime, PLANING_CV_BLEND, REGIME_NAMES};
 use wise_core::scenario::takeoff::ElevatorSchedule;
@@ -287,6 +289,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     l.set_item("substeps", MAX_SUBSTEPS)?;
     l.set_item("num_threads", MAX_THREADS)?;
     l.set_item("serial_below", SERIAL_BELOW)?;
+    l.set_item("serial_below_kernel", SERIAL_BELOW_KERNEL)?;
     m.add("LIMITS", l)?;
     Ok(())
 }

@@ -13,12 +13,21 @@ use crate::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
 use crate::variation::{RandomizeConfig, Variation};
 use crate::weather::{air_relative_velocity, Weather, WeatherConfig};
 
-/// Below this many craft a step runs on the calling thread by default: the pool's fork and
-/// join cost about 10 µs a step, which two threads earn back from 16 craft in flight (1.14×)
-/// and from 4–8 on the water (1.03–1.31×); at 8 in flight they would lose (0.82×). Measured
-/// by `python benchmarks/bench_threshold.py` (`benchmarks/threshold.md`).
-/// [`BatchEngine::set_serial_below`] moves it per engine.
+/// Below this many craft a step of craft on the scalar path (weather, varied craft, the kernel
+/// off) runs on the calling thread by default: the pool's fork and join cost about 10 µs a step,
+/// which two threads earn back from 16 craft in flight (1.14×) and from 4–8 on the water
+/// (1.03–1.31×); at 8 in flight they would lose (0.82×). Measured by
+/// `python benchmarks/bench_threshold.py` before the kernel, when every craft took the scalar
+/// path. [`BatchEngine::set_serial_below`] moves it per engine.
 pub const SERIAL_BELOW: usize = 16;
+/// Below this many craft a step runs on the calling thread by default when the engine's craft go
+/// through the SIMD kernel (calm, the file's craft, the kernel on): a craft-step costs two to
+/// four times less there, so the pool pays later. Two threads earn back their fork and join from
+/// 64 craft in flight (1.06–1.21× at 64–128; 0.78–0.81× at 32–48) and break even on the water
+/// at 24–48 (0.97–1.04×; 1.50× at 64) (`benchmarks/threshold.md`): at 64 the take-off's batches
+/// of 32–63 lose at most 4 % on one thread, where a threshold of 32 would make flight's batches
+/// of 32–63 take a quarter longer.
+pub const SERIAL_BELOW_KERNEL: usize = 64;
 /// Most craft per parallel work item (fewer in small batches, so that every thread gets
 /// some: at least about four items per thread).
 const CHUNK: usize = 32;
@@ -433,8 +442,9 @@ pub struct BatchEngine {
     randomize: Option<RandomizeConfig>,
     start: StartDistribution,
     pool: rayon::ThreadPool,
-    /// Batches smaller than this run on the calling thread ([`SERIAL_BELOW`] by default).
-    serial_below: usize,
+    /// Batches smaller than this run on the calling thread (`None`: the default of the path the
+    /// craft take, [`BatchEngine::serial_below`]).
+    serial_below: Option<usize>,
     /// The SIMD kernel of the model (`None`: the model is not one it covers).
     kernel: Option<FlightKernel>,
     /// Whether steps use the kernel where it applies (default true).
@@ -515,7 +525,7 @@ impl BatchEngine {
             model,
             config,
             pool,
-            serial_below: SERIAL_BELOW,
+            serial_below: None,
         })
     }
 
@@ -544,16 +554,25 @@ impl BatchEngine {
         self.pool.current_num_threads()
     }
 
-    /// Batches smaller than this many craft run on the calling thread, larger ones on the
-    /// pool. Default [`SERIAL_BELOW`]; a tuning knob (it changes no result, only where the
-    /// work runs), for benchmarks that measure the threshold. Values below 1 count as 1.
+    /// Batches smaller than `craft` run on the calling thread, larger ones on the pool, from now
+    /// on whatever path the craft take; a tuning knob (it changes no result, only where the work
+    /// runs), for benchmarks that measure the threshold. Values below 1 count as 1.
     pub fn set_serial_below(&mut self, craft: usize) {
-        self.serial_below = craft.max(1);
+        self.serial_below = Some(craft.max(1));
     }
 
-    /// See [`BatchEngine::set_serial_below`].
+    /// Batches smaller than this many craft run on the calling thread: the value given to
+    /// [`BatchEngine::set_serial_below`], otherwise [`SERIAL_BELOW_KERNEL`] when the craft go
+    /// through the SIMD kernel (it is on and covers the model, the weather calm, the craft the
+    /// file's) and [`SERIAL_BELOW`] when they take the scalar path.
     pub fn serial_below(&self) -> usize {
-        self.serial_below
+        self.serial_below.unwrap_or_else(|| {
+            if self.active_kernel().is_some() && self.weather_config.is_none() && self.randomize.is_none() {
+                SERIAL_BELOW_KERNEL
+            } else {
+                SERIAL_BELOW
+            }
+        })
     }
 
     /// Whether steps and rollouts run the calm craft of the file four at a time through the SIMD
@@ -877,7 +896,7 @@ impl BatchEngine {
     {
         let n = end - start;
         let threads = self.pool.current_num_threads();
-        let serial = n < self.serial_below;
+        let serial = n < self.serial_below();
         let len = if serial { CHUNK } else { block_len(n, threads) };
         // The sink's part of each block, split off the front.
         let mut parts = Vec::with_capacity(n.div_ceil(len));
@@ -952,6 +971,7 @@ impl BatchEngine {
         I: Sync,
         F: Fn(CraftMut<'_>, &mut T, &I) + Sync + Send,
     {
+        let serial = end - start < self.serial_below();
         let states = &mut self.states[start..end];
         let faulted = &mut self.faulted[start..end];
         let rngs = &mut self.rngs[start..end];
@@ -973,7 +993,7 @@ impl BatchEngine {
             work(craft, e, i)
         };
         let threads = self.pool.current_num_threads();
-        if end - start < self.serial_below {
+        if serial {
             states
                 .iter_mut()
                 .zip(faulted.iter_mut())
@@ -1117,7 +1137,7 @@ impl BatchEngine {
     pub fn forces(&self) -> Vec<ForceBreakdown> {
         let model = &self.model;
         let one = |(s, (w, v)): (&StateVector, (&Weather, &Variation))| model.forces_varied(s, &w.local(0.0), v);
-        if self.len() < self.serial_below {
+        if self.len() < self.serial_below() {
             self.states
                 .iter()
                 .zip(self.weather.iter().zip(&self.variations))
@@ -1170,7 +1190,7 @@ impl BatchEngine {
         let rows = out
             .chunks_exact_mut(STATE_DIM)
             .zip(states.chunks_exact(STATE_DIM).zip(controls.chunks_exact(CONTROL_DIM)));
-        if m < self.serial_below {
+        if m < self.serial_below() {
             rows.for_each(one);
         } else {
             let rows: Vec<_> = rows.collect();

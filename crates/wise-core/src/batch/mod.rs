@@ -7,6 +7,6 @@ mod start;
 
 pub use engine::{
     check_count, craft_rng, BatchConfig, BatchEngine, CraftMut, EngineSnapshot, Interrupt, Sink, DEFAULT_DT,
-    DEFAULT_SUBSTEPS, MAX_CRAFT, MAX_SUBSTEPS, MAX_THREADS, SERIAL_BELOW, WORK_PER_BLOCK,
+    DEFAULT_SUBSTEPS, MAX_CRAFT, MAX_SUBSTEPS, MAX_THREADS, SERIAL_BELOW, SERIAL_BELOW_KERNEL, WORK_PER_BLOCK,
 };
 pub use start::StartDistribution;
