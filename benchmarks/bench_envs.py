@@ -10,7 +10,9 @@ the same seeds, so all of them fly exactly the same episodes and only the steppi
   SIMD kernel (the default: calm craft of the file four at a time, in flight and on the water) and with
   every craft on the scalar reference path (``TaskBatch.set_kernel(False)``), side by side;
 - the pure-Rust task batch on the same actions (``cargo run --release --example task_replay``,
-  no Python in the loop), 1 and 2 threads;
+  no Python in the loop), 1 and 2 threads: stepping only, and writing each step's outputs into
+  flat buffers in the step's pass (``--outputs``), the work ``WiseVectorEnv.step`` asks of the
+  core, so that the ratio to it is the Python layer's cost;
 - Gymnasium's ``CartPoleVectorEnv`` and EnvPool's ``CartPole-v1`` (2 threads, ``pip install
   envpool``; left out with a note when it is not installed), at the same N;
 - one ``gym.make`` env (the wrappers included) against ``Simulator.step`` at N = 1 on the same
@@ -94,10 +96,11 @@ def time_sb3(env: WiseVecEnv, actions: np.ndarray) -> float:
     return time.perf_counter() - t0
 
 
-def time_rust(binary: Path, task: str, path: Path, n: int, threads: int) -> float:
-    """Seconds for the pure-Rust task batch to step through the actions in ``path``."""
+def time_rust(binary: Path, task: str, path: Path, n: int, threads: int, outputs: bool) -> float:
+    """Seconds for the pure-Rust task batch to step through the actions in ``path``, writing the
+    steps' outputs into buffers when ``outputs``."""
     cmd = [str(binary), "--task", task, "--num-envs", str(n), "--threads", str(threads)]
-    cmd += ["--actions", str(path), "--repeats", "1"]
+    cmd += ["--actions", str(path), "--repeats", "1"] + (["--outputs"] if outputs else [])
     out = subprocess.run(cmd, check=True, capture_output=True, text=True).stdout
     return float(json.loads(out)["median_s"])
 
@@ -222,8 +225,10 @@ def main() -> int:
                 times.setdefault((task, "python", threads), []).append(time_env(env, recorded[task]))
                 scalar = time_env(scalar_envs[(task, threads)], recorded[task])
                 times.setdefault((task, "scalar", threads), []).append(scalar)
-                rust = time_rust(args.binary, task, path, n, threads)
+                rust = time_rust(args.binary, task, path, n, threads, outputs=False)
                 times.setdefault((task, "rust", threads), []).append(rust)
+                rust = time_rust(args.binary, task, path, n, threads, outputs=True)
+                times.setdefault((task, "rust_outputs", threads), []).append(rust)
             for name, env in poles.items():
                 pole_times[name].append(time_cartpole(name, env, pole_actions))
     single = {task: single_env_rows(task, repeats) for task in tasks}
@@ -239,23 +244,28 @@ def main() -> int:
         f"medians of {repeats} repeats; SIMD kernel on {kernel_isa}, and the scalar path "
         "(`set_kernel(False)`) in the same run:",
         "",
-        "| task | threads | WiseVectorEnv | WiseVectorEnv, scalar path | kernel / scalar | pure Rust "
-        "| WiseVectorEnv / Rust | 2 threads / 1 (Python) "
-        + "".join(f"| WiseVectorEnv / {k} " for k in pole_rates)
-        + "|",
-        "|---|---|---|---|---|---|---|---|" + "---|" * len(pole_rates),
+        "| task | threads | WiseVectorEnv | WiseVectorEnv, scalar path | kernel / scalar | pure Rust, "
+        "step only | pure Rust, outputs written | WiseVectorEnv / Rust (outputs written) "
+        "| 2 threads / 1 (Python) " + "".join(f"| WiseVectorEnv / {k} " for k in pole_rates) + "|",
+        "|---|---|---|---|---|---|---|---|---|" + "---|" * len(pole_rates),
     ]
     for task in tasks:
         results["tasks"][task] = {"steps": len(recorded[task])}
         for threads in (1, 2):
             py, rs = rate(task, "python", threads), rate(task, "rust", threads)
+            ro = rate(task, "rust_outputs", threads)
             sc = rate(task, "scalar", threads)
             scaling = f"{py / rate(task, 'python', 1):.2f}" if threads == 2 else ""
             cells = [TASK_IDS[task], str(threads), f"{py:,.0f}", f"{sc:,.0f}", f"{py / sc:.2f}"]
-            cells += [f"{rs:,.0f}", f"{py / rs:.3f}", scaling]
+            cells += [f"{rs:,.0f}", f"{ro:,.0f}", f"{py / ro:.3f}", scaling]
             cells += [f"{py / r:.2f}" if threads == 2 else "" for r in pole_rates.values()]
             lines.append("| " + " | ".join(cells) + " |")
-            results["tasks"][task][f"threads_{threads}"] = {"python": py, "python_scalar": sc, "rust": rs}
+            results["tasks"][task][f"threads_{threads}"] = {
+                "python": py,
+                "python_scalar": sc,
+                "rust": rs,
+                "rust_outputs": ro,
+            }
     lines += ["", f"CartPole at N = {n} (random actions), env-steps per second:", ""]
     lines += ["| env | env-steps/s |", "|---|---|"]
     lines += [f"| {k} | {v:,.0f} |" for k, v in pole_rates.items()]

@@ -3,7 +3,8 @@
 //!
 //! ```text
 //! cargo run --release -p wise-core --example task_replay -- --task takeoff_v1 --num-envs 4096 \
-//!     --actions FILE [--craft wise18] [--threads 2] [--seed 0] [--repeats 3] [--serial-below N]
+//!     --actions FILE [--craft wise18] [--threads 2] [--seed 0] [--repeats 3] [--serial-below N] \
+//!     [--outputs]
 //! ```
 //!
 //! `FILE` holds the actions as raw little-endian f32, T × N × 2 (step-major, then craft, then
@@ -13,11 +14,15 @@
 //! gave in the Python env flies the same episodes. Each repeat resets and steps through all T
 //! steps; the output is one JSON line with the median wall time and env-steps per second.
 //! `--serial-below N` runs batches of fewer than N craft on the calling thread (default: the
-//! engine's own threshold, `wise_core::batch::SERIAL_BELOW`).
+//! engine's own threshold, `wise_core::batch::BatchEngine::serial_below`). `--outputs` writes
+//! each step's outputs (observations, rewards, flags, reward terms, episode summaries, states)
+//! into flat buffers in the step's own pass (`TaskBatch::step_into`), as the Python binding
+//! does into its arrays: the same work as `WiseVectorEnv.step` less the Python layer.
 
 use std::time::Instant;
 
 use wise_core::batch::BatchConfig;
+use wise_core::task::rows::OutputBuffers;
 use wise_core::task::{AutoReset, TaskBatch, TaskConfig};
 use wise_core::{Craft, Environment, HydroMethod, Model};
 
@@ -37,6 +42,7 @@ struct Args {
     repeats: usize,
     actions: String,
     serial_below: Option<usize>,
+    outputs: bool,
 }
 
 fn parse() -> Result<Args, String> {
@@ -49,6 +55,7 @@ fn parse() -> Result<Args, String> {
         repeats: 3,
         actions: String::new(),
         serial_below: None,
+        outputs: false,
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -62,6 +69,7 @@ fn parse() -> Result<Args, String> {
             "--repeats" => a.repeats = value()?.parse().map_err(|e| format!("--repeats: {e}"))?,
             "--actions" => a.actions = value()?,
             "--serial-below" => a.serial_below = Some(value()?.parse().map_err(|e| format!("--serial-below: {e}"))?),
+            "--outputs" => a.outputs = true,
             other => return Err(format!("unknown argument {other}")),
         }
     }
@@ -104,12 +112,14 @@ fn run() -> Result<(), String> {
         batch.set_serial_below(n);
     }
     let seeds: Vec<Option<u64>> = (0..args.num_envs as u64).map(|i| Some(args.seed + i)).collect();
+    let mut buffers = args.outputs.then(|| OutputBuffers::new(args.num_envs));
     let mut times = Vec::with_capacity(args.repeats);
     for _ in 0..args.repeats {
         batch.reset(Some(&seeds), None).map_err(|e| e.to_string())?;
         let t0 = Instant::now();
         for a in &steps {
-            batch.step(a).map_err(|e| e.to_string())?;
+            let rows = buffers.as_mut().map(OutputBuffers::rows);
+            batch.step_into(a, rows, None).map_err(|e| e.to_string())?;
         }
         times.push(t0.elapsed().as_secs_f64());
     }
@@ -118,12 +128,13 @@ fn run() -> Result<(), String> {
     let env_steps = (steps.len() * args.num_envs) as f64;
     println!(
         "{{\"task\": \"{}\", \"num_envs\": {}, \"threads\": {}, \"steps\": {}, \"median_s\": {median}, \
-         \"env_steps_per_s\": {}}}",
+         \"env_steps_per_s\": {}, \"outputs\": {}}}",
         args.task,
         args.num_envs,
         args.threads,
         steps.len(),
-        env_steps / median
+        env_steps / median,
+        args.outputs
     );
     Ok(())
 }

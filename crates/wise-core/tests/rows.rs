@@ -6,66 +6,16 @@ use std::sync::Arc;
 
 use wise_core::batch::BatchConfig;
 use wise_core::state::STATE_DIM;
-use wise_core::task::rows::OutputRows;
+use wise_core::task::rows::OutputBuffers as Buffers;
 use wise_core::task::{AutoReset, TaskBatch, TaskConfig, EPISODE_NAMES, OBS_DIM, TERM_NAMES};
 use wise_core::{Craft, Environment, HydroMethod, Model, WiseError};
 
-/// Flat buffers for `n` craft.
-#[derive(Clone, PartialEq, Debug)]
-struct Buffers {
-    obs: Vec<f32>,
-    final_obs: Vec<f32>,
-    reward: Vec<f64>,
-    terminated: Vec<bool>,
-    truncated: Vec<bool>,
-    terms: Vec<f64>,
-    reason: Vec<u8>,
-    success: Vec<bool>,
-    episode: Vec<f64>,
-    reset: Vec<bool>,
-    potential: Vec<f64>,
-    final_potential: Vec<f64>,
-    states: Vec<f64>,
+/// The buffers' bit patterns, so that NaN compares equal to itself.
+trait Bits {
+    fn bits(&self) -> Vec<u64>;
 }
 
-impl Buffers {
-    fn new(n: usize) -> Self {
-        Buffers {
-            obs: vec![f32::NAN; n * OBS_DIM],
-            final_obs: vec![f32::NAN; n * OBS_DIM],
-            reward: vec![f64::NAN; n],
-            terminated: vec![false; n],
-            truncated: vec![false; n],
-            terms: vec![f64::NAN; n * TERM_NAMES.len()],
-            reason: vec![255; n],
-            success: vec![false; n],
-            episode: vec![f64::NAN; n * EPISODE_NAMES.len()],
-            reset: vec![false; n],
-            potential: vec![f64::NAN; n],
-            final_potential: vec![f64::NAN; n],
-            states: vec![f64::NAN; n * STATE_DIM],
-        }
-    }
-
-    fn rows(&mut self) -> OutputRows<'_> {
-        OutputRows {
-            obs: &mut self.obs,
-            final_obs: &mut self.final_obs,
-            reward: &mut self.reward,
-            terminated: &mut self.terminated,
-            truncated: &mut self.truncated,
-            terms: &mut self.terms,
-            reason: &mut self.reason,
-            success: &mut self.success,
-            episode: &mut self.episode,
-            reset: &mut self.reset,
-            potential: &mut self.potential,
-            final_potential: &mut self.final_potential,
-            states: &mut self.states,
-        }
-    }
-
-    /// Bit patterns, so that NaN compares equal to itself.
+impl Bits for Buffers {
     fn bits(&self) -> Vec<u64> {
         let f32s = self.obs.iter().chain(&self.final_obs).map(|v| v.to_bits() as u64);
         let f64s = [

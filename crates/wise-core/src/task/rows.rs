@@ -39,6 +39,80 @@ pub struct OutputRows<'a> {
     pub states: &'a mut [f64],
 }
 
+/// Owned buffers for the outputs of N craft, laid out as [`OutputRows`] lends them: what a Rust
+/// caller of [`TaskBatch::step_into`] keeps between steps. Rows not yet written read NaN (255 for
+/// `reason`, false for the flags).
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputBuffers {
+    /// N × [`OBS_DIM`] observations.
+    pub obs: Vec<f32>,
+    /// N × [`OBS_DIM`] last observations of the episodes that ended (SAME_STEP).
+    pub final_obs: Vec<f32>,
+    /// N rewards.
+    pub reward: Vec<f64>,
+    /// N terminated flags.
+    pub terminated: Vec<bool>,
+    /// N truncated flags.
+    pub truncated: Vec<bool>,
+    /// N × [`TERM_NAMES`] reward terms.
+    pub terms: Vec<f64>,
+    /// N end codes.
+    pub reason: Vec<u8>,
+    /// N success flags.
+    pub success: Vec<bool>,
+    /// N × [`EPISODE_NAMES`] episode summaries.
+    pub episode: Vec<f64>,
+    /// N reset flags.
+    pub reset: Vec<bool>,
+    /// N potentials.
+    pub potential: Vec<f64>,
+    /// N potentials of the last states of the episodes that ended.
+    pub final_potential: Vec<f64>,
+    /// N × [`STATE_DIM`] physical states.
+    pub states: Vec<f64>,
+}
+
+impl OutputBuffers {
+    /// Buffers for `n` craft, unwritten.
+    pub fn new(n: usize) -> Self {
+        OutputBuffers {
+            obs: vec![f32::NAN; n * OBS_DIM],
+            final_obs: vec![f32::NAN; n * OBS_DIM],
+            reward: vec![f64::NAN; n],
+            terminated: vec![false; n],
+            truncated: vec![false; n],
+            terms: vec![f64::NAN; n * TERM_NAMES.len()],
+            reason: vec![255; n],
+            success: vec![false; n],
+            episode: vec![f64::NAN; n * EPISODE_NAMES.len()],
+            reset: vec![false; n],
+            potential: vec![f64::NAN; n],
+            final_potential: vec![f64::NAN; n],
+            states: vec![f64::NAN; n * STATE_DIM],
+        }
+    }
+
+    /// The buffers lent as [`OutputRows`], for [`TaskBatch::step_into`] or
+    /// [`TaskBatch::write_rows`].
+    pub fn rows(&mut self) -> OutputRows<'_> {
+        OutputRows {
+            obs: &mut self.obs,
+            final_obs: &mut self.final_obs,
+            reward: &mut self.reward,
+            terminated: &mut self.terminated,
+            truncated: &mut self.truncated,
+            terms: &mut self.terms,
+            reason: &mut self.reason,
+            success: &mut self.success,
+            episode: &mut self.episode,
+            reset: &mut self.reset,
+            potential: &mut self.potential,
+            final_potential: &mut self.final_potential,
+            states: &mut self.states,
+        }
+    }
+}
+
 impl<'a> OutputRows<'a> {
     /// Check that every buffer holds `n` rows; the error names the buffer.
     pub(super) fn check(&self, n: usize) -> Result<()> {
