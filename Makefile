@@ -91,9 +91,10 @@ bench: build
 suite: build
 	$(PY) -m wise_gym.benchmark --suite standard-v1 --no-progress --out benchmarks/suite/standard-v1
 
-## study: the step-size convergence study quoted in the README
+## study: the step-size convergence study and the single-precision study quoted in the README
 study:
 	$(CARGO) run --release -p wise-core --example step_study
+	$(CARGO) run --release -p wise-core --example precision_study
 
 clean:
 	rm -rf $(VENV) target dist
