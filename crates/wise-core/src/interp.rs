@@ -73,8 +73,10 @@ impl<const C: usize> Grid2<C> {
         &self.values[i * self.b.n + j]
     }
 
-    /// Bilinear interpolation at (a, b), clamped to the grid.
-    #[inline]
+    /// Bilinear interpolation at (a, b), clamped to the grid. Always inlined, so that it is
+    /// compiled for the instruction set of its caller (the SIMD kernel's AVX2 instantiation
+    /// interpolates the eight hydrostatic channels in two 256-bit halves).
+    #[inline(always)]
     pub fn lookup(&self, a: f64, b: f64) -> [f64; C] {
         let (i, ta) = self.a.locate(a);
         let (j, tb) = self.b.locate(b);

@@ -57,7 +57,8 @@ fn wet_state(model: &Model, rng: &mut ChaCha8Rng) -> (StateVector, Controls) {
 }
 
 /// How many of the states met each part of the model: (displacement, blend, planing, Shuford's
-/// low trim while planing, a wetted length under one beam while planing).
+/// low trim while planing, a wetted length under one beam while planing, a trim above
+/// Savitsky's box while planing).
 #[derive(Debug, Default)]
 struct Coverage {
     displacement: usize,
@@ -65,6 +66,7 @@ struct Coverage {
     planing: usize,
     shuford: usize,
     short: usize,
+    steep: usize,
 }
 
 impl Coverage {
@@ -82,6 +84,9 @@ impl Coverage {
         }
         if w > 0.0 && hf.lambda > 0.0 && hf.lambda < 1.0 {
             self.short += 1;
+        }
+        if w > 0.0 && hf.trim_deg > wise_core::hydro::planing::validity::TRIM_MAX_DEG {
+            self.steep += 1;
         }
     }
 }
@@ -135,6 +140,7 @@ fn water_forces_match_the_scalar_hull_over_the_whole_water_run() {
         ("planing", seen.planing),
         ("Shuford", seen.shuford),
         ("short surface", seen.short),
+        ("steep trim", seen.steep),
     ] {
         assert!(n >= 100, "{part}: only {n} states");
     }

@@ -53,6 +53,13 @@ fn table() -> &'static SchoenherrTable {
     })
 }
 
+/// The fast table of [`schoenherr_cf`]: its axis in log₁₀ Re and 1/√C_f at the nodes (for the
+/// SIMD kernel's lane version of the same interpolation).
+pub(crate) fn schoenherr_table() -> (&'static UniformAxis, &'static [f64]) {
+    let t = table();
+    (&t.axis, &t.inv_sqrt)
+}
+
 /// Schoenherr's C_f, fast: linear interpolation of 1/√C_f in log₁₀ Re on a table built
 /// once per process (relative error below 1e-7 against [`schoenherr_cf_exact`]).
 #[inline]

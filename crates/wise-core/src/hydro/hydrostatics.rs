@@ -177,8 +177,9 @@ impl HydrostaticTables {
         (lo - 2.0 * TABLE_HEIGHT_STEP, hi + 2.0 * TABLE_HEIGHT_STEP)
     }
 
-    /// Forebody and afterbody immersion at CG height `h` (m) and pitch `theta` (rad).
-    #[inline]
+    /// Forebody and afterbody immersion at CG height `h` (m) and pitch `theta` (rad) (always
+    /// inlined, as [`Grid2::lookup`]).
+    #[inline(always)]
     pub fn lookup(&self, h: f64, theta: f64) -> (Immersion, Immersion) {
         (
             Immersion::from_array(self.fore.lookup(h, theta)),

@@ -184,7 +184,13 @@ fn thrust(p: &Propulsion, rho: f64, throttle: F4, v: F4) -> F4 {
             let pk = pw / k;
             let v2 = v * v;
             let low_bound = v.gt(zero) & pk.lt(v2 * v);
-            let mut w = low_bound.select(pk / v2, cbrt(pk));
+            // The cube root only where a lane starts from it (at low speed: a rare lane in a
+            // batch under way).
+            let mut w = if low_bound.all() {
+                pk / v2
+            } else {
+                low_bound.select(pk / v2, cbrt(pk))
+            };
             let mut active = M4::splat(true);
             for _ in 0..crate::propulsion::MOMENTUM_NEWTON_STEPS {
                 let s = v + w;

@@ -14,10 +14,10 @@
 use std::sync::Arc;
 
 use super::lanes::{F4, LANES, M4};
-use super::math::{atan2, powf, sin_cos};
+use super::math::{atan2, ln, powf, sin_cos};
 use crate::craft::Craft;
 use crate::dynamics::Model;
-use crate::hydro::friction::schoenherr_cf;
+use crate::hydro::friction::{schoenherr_cf, schoenherr_table, MAX_TABLE_REYNOLDS, MIN_REYNOLDS};
 use crate::hydro::hydrostatics::Immersion;
 use crate::hydro::planing::{validity, SHUFORD_TRIM_DEG};
 use crate::hydro::{damping_coefficient, HydroMethod, PLANING_CV_BLEND, PLANING_TRIM_BLEND_DEG};
@@ -57,6 +57,8 @@ pub struct WaterConstants {
     step: (f64, f64),
     /// Forebody length, step to bow, m.
     forebody_length: f64,
+    /// (sin, cos) of Savitsky's largest trim, [`validity::TRIM_MAX_DEG`].
+    max_trim_sin_cos: (f64, f64),
 }
 
 impl WaterConstants {
@@ -85,6 +87,7 @@ impl WaterConstants {
             cos_beta: beta_deg.to_radians().cos(),
             step: (hull.step_x, hull.step_z),
             forebody_length: craft.config.hull.forebody_length_m,
+            max_trim_sin_cos: validity::TRIM_MAX_DEG.to_radians().sin_cos(),
             craft,
         })
     }
@@ -215,16 +218,36 @@ fn immersions(craft: &Craft, s: &[F4; STATE_DIM], wet: M4) -> (Immersion4, Immer
 }
 
 /// Schoenherr's C_f ([`schoenherr_cf`]) at Reynolds numbers `re`, on the lanes of `on` (0 on the
-/// others).
+/// others): the same linear interpolation of 1/√C_f in log₁₀ Re on the same table, log₁₀ Re by
+/// the lanes' [`ln`] (a few ulp from libm's `log10`, which moves C_f by about 1e-14 of itself).
+/// Lanes beyond the table (Re above [`MAX_TABLE_REYNOLDS`], or NaN) take the scalar function.
 #[inline(always)]
 fn schoenherr(re: F4, on: M4) -> F4 {
-    F4(std::array::from_fn(|l| {
-        if on.lane(l) {
-            schoenherr_cf(re.0[l])
-        } else {
-            0.0
-        }
-    }))
+    let re = on.select(re.max(F4::splat(MIN_REYNOLDS)), F4::splat(MIN_REYNOLDS));
+    if !(re.le(F4::splat(MAX_TABLE_REYNOLDS)).all()) {
+        return F4(std::array::from_fn(|l| {
+            if on.lane(l) {
+                schoenherr_cf(re.0[l])
+            } else {
+                0.0
+            }
+        }));
+    }
+    let (axis, inv_sqrt) = schoenherr_table();
+    let last = (axis.n - 1) as f64;
+    let f = ((ln(re) * std::f64::consts::LOG10_E - axis.start) / axis.step).clamp(0.0, last);
+    let mut lo = [0.0; LANES];
+    let mut hi = [0.0; LANES];
+    let mut at = [0.0; LANES];
+    for l in 0..LANES {
+        let i = (f.0[l] as usize).min(axis.n - 2);
+        lo[l] = inv_sqrt[i];
+        hi[l] = inv_sqrt[i + 1];
+        at[l] = i as f64;
+    }
+    let (lo, hi) = (F4(lo), F4(hi));
+    let x = lo + (hi - lo) * (f - F4(at));
+    on.select(1.0 / (x * x), F4::splat(0.0))
 }
 
 /// Skin friction of an immersion at body speed `u` (the scalar `skin_friction`), on the lanes of
@@ -278,13 +301,28 @@ fn dynamic_lift_coefficient(trim_deg: F4, lambda: F4) -> F4 {
     // λ ≥ λ₁: Savitsky's per unit area; below, the bridge into the 2-D plate.
     let c1 = k / lambda1.sqrt();
     let c2 = (trim * (std::f64::consts::PI / 180.0)).max(zero) * std::f64::consts::PI;
-    let gap = (c2 - c1).max(c1 * 1e-9);
-    let m = c1 / (gap * 2.0);
-    let bridge = c1 + gap * (1.0 - powf(lam / lambda1, m));
-    let per_area = long.select(k * sqrt_lam / lam, bridge);
-    let (_, cap) = sin_cos(trim * (std::f64::consts::PI / 180.0));
-    let under = per_area.le(cap);
-    let c = under.select(long.select(k * sqrt_lam, lam * per_area), lam * cap);
+    let per_long = k * sqrt_lam / lam;
+    // The bridge's power only where a lane needs it (λ < λ₁ is brief: the hull's first planing).
+    let per_area = if (on & !long).any() {
+        let gap = (c2 - c1).max(c1 * 1e-9);
+        let m = c1 / (gap * 2.0);
+        let bridge = c1 + gap * (1.0 - powf(lam / lambda1, m));
+        long.select(per_long, bridge)
+    } else {
+        per_long
+    };
+    // The cap cos τ binds only above cos τ ≥ 1 − τ²/2 (τ in rad), which no lane in Savitsky's
+    // validity box reaches (per area ≤ 0.82 there, cos 15° = 0.97): its cosine only where the
+    // bound does not already settle the comparison, with the scalar's result either way.
+    let tau_rad = trim * (std::f64::consts::PI / 180.0);
+    let uncapped = long.select(k * sqrt_lam, lam * per_area);
+    let below_bound = per_area.le(1.0 - tau_rad * tau_rad * 0.5);
+    let c = if below_bound.all() {
+        uncapped
+    } else {
+        let (_, cap) = sin_cos(tau_rad);
+        (below_bound | per_area.le(cap)).select(uncapped, lam * cap)
+    };
     on.select(c, zero)
 }
 
@@ -354,7 +392,13 @@ fn planing_forebody(k: &WaterConstants, s: &[F4; STATE_DIM], speed: F4, vh: F4, 
         lam_s * b * (lift_dynamic * 0.75 + lift_buoyant / 3.0) / lift,
         lam_s * 0.75 * b,
     );
-    let (sin_tau, cos_tau) = sin_cos(tau_s * (PI / 180.0));
+    // sin and cos of Savitsky's trim: the forebody's own where it is inside his box (the same
+    // angle, an ulp apart through the degrees), the box's top where it is clamped.
+    let unclamped = trim_deg.le(F4::splat(validity::TRIM_MAX_DEG));
+    let (sin_tau, cos_tau) = (
+        unclamped.select(sin_trim, F4::splat(k.max_trim_sin_cos.0)),
+        unclamped.select(cos_trim, F4::splat(k.max_trim_sin_cos.1)),
+    );
     let c_ld_beta = deadrise_lift(c_dyn, k.beta_deg);
     let vm = v * (1.0 - c_ld_beta / (lam_s * cos_tau)).max(zero).sqrt();
     let re = vm * lam_s * b / k.nu;
