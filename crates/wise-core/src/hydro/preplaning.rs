@@ -551,7 +551,7 @@ pub const RESIDUARY_NODES: usize = 21;
 
 /// The residuary (wave-making) part of the hull's pre-planing resistance over weight, R_R/W,
 /// against F∇, from the regression at the static float: its reference ship's R/W less that
-/// ship's ITTC-57 friction, ½ (S/∇^{2/3}) F∇² C_F,ref ([MS73]'s own split; at equal F∇ and
+/// ship's ITTC-57 friction, ½ (S/∇^{2/3}) F∇² C_F,ref (\[MS73\]'s own split; at equal F∇ and
 /// form R_R/W is the same at any size). The planing method adds it to its Schoenherr friction
 /// on the displacement share of the hull ([`super::hydro_forces`]), so that the hump comes from
 /// the hull's resistance before Savitsky's planing takes over.

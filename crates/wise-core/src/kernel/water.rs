@@ -5,11 +5,14 @@
 //! Schoenherr friction and the pre-planing residuary resistance of the displacement share,
 //! blended into Savitsky's planing forebody with Shuford's low-trim buoyancy; the formulas and
 //! their sources are cited there and in [`crate::hydro::planing`]), with the branches turned into
-//! selects. Three pieces stay scalar calls, once per wet lane: the two hydrostatic table lookups
-//! (a gather of eight channels on a (height, pitch) grid), Schoenherr's C_f (a table in log Re)
-//! and the residuary resistance (a table in the volumetric Froude number, only while the
-//! planing weight is below 1). Differences from the scalar path come from the lane functions
-//! ([`super::math`]: sin/cos, atan2 and the powers through ln and exp), a few ulp each.
+//! selects. Two pieces stay scalar calls, once per wet lane: the two hydrostatic table lookups
+//! (a gather of eight channels on a (height, pitch) grid, inlined so that the channels are
+//! interpolated with the caller's vector instructions) and the residuary resistance (a table in
+//! the volumetric Froude number, only while the planing weight is below 1); Schoenherr's C_f
+//! interpolates its table in lanes, gathering only the two nodes. Differences from the scalar
+//! path come from the lane functions ([`super::math`]: sin/cos, atan2, the powers through ln and
+//! exp, and log₁₀ Re through ln) and from Savitsky's trim taking the forebody's sine and cosine
+//! (the same angle, not rounded through degrees), a few ulp each.
 
 use std::sync::Arc;
 
