@@ -179,4 +179,51 @@ mod tests {
         assert!((2.0 * rho * area * w * (20.0 + w) / half - 1.0).abs() < 1e-10);
         assert_eq!(p.thrust(1.0, 20.0, 0.0), 0.0);
     }
+
+    /// The root of k w (V + w)² = P by bisection on [0, (P/k)^{1/3}] (f increasing there, the
+    /// static induced velocity above the root), to the last bit.
+    fn induced_velocity_by_bisection(k: f64, power: f64, v: f64) -> f64 {
+        let (mut lo, mut hi) = (0.0_f64, (power / k).cbrt() * (1.0 + 1e-12));
+        while hi - lo > 1e-15 * hi {
+            let mid = 0.5 * (lo + hi);
+            if k * mid * (v + mid) * (v + mid) > power {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    }
+
+    #[test]
+    fn the_iteration_meets_bisection_at_every_throttle_and_speed() {
+        let (rho, area) = (1.225, 10.0);
+        let p = Propulsion {
+            power: 1.6e6,
+            law: ThrustLaw::ActuatorDisk { disk_area: area },
+            thrust_z: 0.0,
+            thrust_angle: 0.0,
+            thrust_angle_sin_cos: (0.0, 1.0),
+            time_constant: 1.0,
+        };
+        let k = 2.0 * rho * area;
+        let mut worst: f64 = 0.0;
+        // Both starts: P/(k V²) at speed, the static value at and near rest.
+        for throttle in [1e-6, 0.01, 0.1, 0.3, 0.5, 0.8, 1.0] {
+            for v in [
+                0.0, 1e-9, 1e-3, 0.5, 2.0, 5.0, 10.0, 20.0, 30.0, 38.0, 45.0, 60.0, 80.0, 120.0,
+            ] {
+                let power = throttle * p.power;
+                let w = induced_velocity_by_bisection(k, power, v);
+                let t = p.thrust(throttle, v, rho);
+                let err = (t / (power / (v + w)) - 1.0).abs();
+                worst = worst.max(err);
+                assert!(
+                    err < 1e-13,
+                    "throttle {throttle}, V = {v}: {t} N, relative error {err:e}"
+                );
+            }
+        }
+        println!("largest relative difference from bisection {worst:e}");
+    }
 }

@@ -11,8 +11,9 @@
 //! the volumetric Froude number, only while the planing weight is below 1); Schoenherr's C_f
 //! interpolates its table in lanes, gathering only the two nodes. Differences from the scalar
 //! path come from the lane functions ([`super::math`]: sin/cos, atan2, the powers through ln and
-//! exp, and log₁₀ Re through ln) and from Savitsky's trim taking the forebody's sine and cosine
-//! (the same angle, not rounded through degrees), a few ulp each.
+//! exp, and log₁₀ Re through ln) and from the trim's sine and cosine, taken by the angle sum
+//! from the pitch's and, for Savitsky's clamped trim, from the forebody's (the same angle, not
+//! rounded through degrees), a few ulp each.
 
 use std::sync::Arc;
 
@@ -60,6 +61,8 @@ pub struct WaterConstants {
     step: (f64, f64),
     /// Forebody length, step to bow, m.
     forebody_length: f64,
+    /// (sin, cos) of Savitsky's least trim, [`validity::TRIM_MIN_DEG`].
+    min_trim_sin_cos: (f64, f64),
     /// (sin, cos) of Savitsky's largest trim, [`validity::TRIM_MAX_DEG`].
     max_trim_sin_cos: (f64, f64),
 }
@@ -90,6 +93,7 @@ impl WaterConstants {
             cos_beta: beta_deg.to_radians().cos(),
             step: (hull.step_x, hull.step_z),
             forebody_length: craft.config.hull.forebody_length_m,
+            min_trim_sin_cos: validity::TRIM_MIN_DEG.to_radians().sin_cos(),
             max_trim_sin_cos: validity::TRIM_MAX_DEG.to_radians().sin_cos(),
             craft,
         })
@@ -339,8 +343,14 @@ fn planing_forebody(k: &WaterConstants, s: &[F4; STATE_DIM], speed: F4, vh: F4, 
     let deg = 180.0 / PI;
     let (step_x, step_z) = k.step;
     let draft = -((s[H] + st * step_x) - ct * step_z);
-    let tau = (s[THETA] + k.bottom_angle).max(F4::splat(validity::TRIM_MIN_DEG * (PI / 180.0)));
-    let (sin_trim, cos_trim) = sin_cos(tau);
+    let min_trim = validity::TRIM_MIN_DEG * (PI / 180.0);
+    let tau = (s[THETA] + k.bottom_angle).max(F4::splat(min_trim));
+    // sin and cos of the trim θ + bottom angle by the angle sum from the pitch's (an ulp from
+    // the scalar's own sine of the sum), Savitsky's least trim's where the trim is held there.
+    let (sb, cb) = k.bottom_sin_cos;
+    let held = tau.eq(F4::splat(min_trim));
+    let sin_trim = held.select(F4::splat(k.min_trim_sin_cos.0), st * cb + ct * sb);
+    let cos_trim = held.select(F4::splat(k.min_trim_sin_cos.1), ct * cb - st * sb);
     // wetted_lengths_at (τ ≥ the validity minimum > 0 here, so only the draft can give none).
     let xs = (cos_trim * (k.beam * k.tan_deadrise)) / (sin_trim * PI);
     let drafted = draft.gt(zero);
@@ -355,7 +365,6 @@ fn planing_forebody(k: &WaterConstants, s: &[F4; STATE_DIM], speed: F4, vh: F4, 
     let surface = lk.gt(zero) & beam.gt(zero);
     let beam = surface.select(beam, F4::splat(1.0));
     let lambda = (lk + lc) / (beam * 2.0);
-    let (sb, cb) = k.bottom_sin_cos;
     let x_mid = lk * (0.5 * cb) + step_x;
     let v_up = vh + s[Q] * x_mid * ct;
     let heave_angle_deg = atan2(-v_up, speed.max(F4::splat(1.0))) * deg;
@@ -450,11 +459,14 @@ pub fn forces(k: &WaterConstants, s: &[F4; STATE_DIM], st: F4, ct: F4, low: F4) 
     let w = smoothstep(cv, PLANING_CV_BLEND.0, PLANING_CV_BLEND.1)
         * smoothstep(trim_deg, PLANING_TRIM_BLEND_DEG.0, PLANING_TRIM_BLEND_DEG.1);
     let displacement_share = 1.0 - w;
-    let buoyancy = aft
-        .buoyancy(rho_g, st, ct)
-        .plus(fore.buoyancy(rho_g, st, ct).scaled(displacement_share));
-    let mut friction =
-        skin_friction(k, &aft, s[U], wet).plus(skin_friction(k, &fore, s[U], wet).scaled(displacement_share));
+    // The forebody's buoyancy and friction count by the displacement share; with every lane
+    // fully planing they add exact zeros, so they are skipped.
+    let mut buoyancy = aft.buoyancy(rho_g, st, ct);
+    let mut friction = skin_friction(k, &aft, s[U], wet);
+    if !displacement_share.eq(zero).all() {
+        buoyancy = buoyancy.plus(fore.buoyancy(rho_g, st, ct).scaled(displacement_share));
+        friction = friction.plus(skin_friction(k, &fore, s[U], wet).scaled(displacement_share));
+    }
     if let Some(rr) = &k.craft.residuary {
         let blending = wet & w.lt(F4::splat(1.0));
         if blending.any() {
