@@ -23,9 +23,9 @@ pub const SERIAL_BELOW: usize = 16;
 /// Below this many craft a step runs on the calling thread by default when the engine's craft go
 /// through the SIMD kernel (calm, the file's craft, the kernel on): a craft-step costs two to
 /// four times less there, so the pool pays later. Two threads earn back their fork and join from
-/// 64 craft in flight (1.06–1.21× at 64–128; 0.78–0.81× at 32–48) and break even on the water
-/// at 24–48 (0.97–1.04×; 1.50× at 64) (`benchmarks/threshold.md`): at 64 the take-off's batches
-/// of 32–63 lose at most 4 % on one thread, where a threshold of 32 would make flight's batches
+/// 64 craft in flight (0.99–1.31× at 64–128; 0.80–0.81× at 32–48) and break even on the water
+/// at 24–48 (0.95–1.03×; 1.34× at 64) (`benchmarks/threshold.md`): at 64 the take-off's batches
+/// of 32–63 lose at most 3 % on one thread, where a threshold of 32 would make flight's batches
 /// of 32–63 take a quarter longer.
 pub const SERIAL_BELOW_KERNEL: usize = 64;
 /// Most craft per parallel work item (fewer in small batches, so that every thread gets
