@@ -25,8 +25,8 @@
 use std::sync::Arc;
 
 use wise_core::integrator::rk4_step;
-use wise_core::scenario::ElevatorSchedule;
-use wise_core::state::{state, Controls, StateVector, H, THETA, X};
+use wise_core::scenario::{violent_cases, ElevatorSchedule};
+use wise_core::state::{Controls, StateVector, H, THETA, X};
 use wise_core::trim::trim;
 use wise_core::{Craft, Environment, HydroMethod, Model};
 
@@ -140,31 +140,9 @@ fn main() {
         30.0,
     );
 
-    let float = model.craft.static_float;
-    let (pitch0, elevator_up) = (4f64.to_radians(), -5f64.to_radians());
-    case(
-        &model,
-        "water impact",
-        state(0.0, float.height + 0.5, 30.0, 3.0, pitch0, 0.0, 0.1, 0.0),
-        |_| Controls::new(0.1, 0.0),
-        8.0,
-    );
-    case(
-        &model,
-        "porpoising",
-        state(
-            0.0,
-            float.height,
-            22.0,
-            0.0,
-            float.pitch + 3f64.to_radians(),
-            20f64.to_radians(),
-            1.0,
-            elevator_up,
-        ),
-        |_| Controls::new(1.0, elevator_up),
-        10.0,
-    );
+    for v in violent_cases(&model) {
+        case(&model, v.name, v.start, move |_| v.controls, v.duration_s);
+    }
 
     let cruise = trim(&model, 38.0, 1.8).expect("wise18 trims at 38 m/s, 1.8 m");
     let mut disturbed = cruise.state;

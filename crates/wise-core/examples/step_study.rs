@@ -17,8 +17,8 @@
 use std::sync::Arc;
 
 use wise_core::integrator::{rk4_step, Dopri5, Dopri5Stats};
-use wise_core::scenario::{run_takeoff, Stepper, TakeoffSpec};
-use wise_core::state::{state, Controls, StateVector, H, THETA, X};
+use wise_core::scenario::{run_takeoff, violent_cases, Stepper, TakeoffSpec};
+use wise_core::state::{Controls, StateVector, H, THETA, X};
 use wise_core::{Craft, Environment, HydroMethod, Model};
 
 /// RK4 substeps per 20 Hz control step that the study compares.
@@ -131,29 +131,7 @@ fn main() {
         }
     }
     let model = Model::new(craft, Environment::default(), HydroMethod::Planing);
-    let float = model.craft.static_float;
-    let (pitch0, elevator_up) = (4f64.to_radians(), -5f64.to_radians());
-    violent_case(
-        &model,
-        "planing: water impact at 3 m/s sink, 30 m/s",
-        state(0.0, float.height + 0.5, 30.0, 3.0, pitch0, 0.0, 0.1, 0.0),
-        Controls::new(0.1, 0.0),
-        8.0,
-    );
-    violent_case(
-        &model,
-        "planing: porpoising, 22 m/s thrown nose-up at 20 deg/s",
-        state(
-            0.0,
-            float.height,
-            22.0,
-            0.0,
-            float.pitch + 3f64.to_radians(),
-            20f64.to_radians(),
-            1.0,
-            elevator_up,
-        ),
-        Controls::new(1.0, elevator_up),
-        10.0,
-    );
+    for case in violent_cases(&model) {
+        violent_case(&model, case.name, case.start, case.controls, case.duration_s);
+    }
 }
