@@ -318,9 +318,10 @@ fn dynamic_lift_coefficient(trim_deg: F4, lambda: F4) -> F4 {
     } else {
         per_long
     };
-    // The cap cos τ binds only above cos τ ≥ 1 − τ²/2 (τ in rad), which no lane in Savitsky's
-    // validity box reaches (per area ≤ 0.82 there, cos 15° = 0.97): its cosine only where the
-    // bound does not already settle the comparison, with the scalar's result either way.
+    // The cap cos τ binds only where the lift per area exceeds it, and cos τ ≥ 1 − τ²/2 (τ in
+    // rad); no lane in Savitsky's validity box gets there (per area ≤ 0.82, cos 15° = 0.97). So
+    // the cosine is taken only where that bound does not already settle the comparison, with
+    // the scalar's result either way.
     let tau_rad = trim * (std::f64::consts::PI / 180.0);
     let uncapped = long.select(k * sqrt_lam, lam * per_area);
     let below_bound = per_area.le(1.0 - tau_rad * tau_rad * 0.5);
