@@ -172,9 +172,10 @@ class _Config:
 _OPTIONS = ("start", "reset_mask")
 
 
-def _overrides(sea: Any, sea_state: Any, wind: Any, randomize: Any) -> dict[str, Any]:
-    """The task-file overrides given (the core reads and checks them; None keeps the task file's)."""
-    given = {"sea": sea, "sea_state": sea_state, "wind": wind, "randomize": randomize}
+def _overrides(sea: Any, sea_state: Any, wind: Any, randomize: Any, precision: Any = None) -> dict[str, Any]:
+    """The task-file overrides and the kernel's precision given (the core reads and checks them;
+    None keeps the task file's, and the core's default precision)."""
+    given = {"sea": sea, "sea_state": sea_state, "wind": wind, "randomize": randomize, "precision": precision}
     return {k: v for k, v in given.items() if v is not None}
 
 
@@ -238,6 +239,11 @@ class _OnTaskBatch:
         """The control step, s: dt x substeps."""
         return self._batch.control_dt
 
+    @property
+    def precision(self) -> str:
+        """The precision of the core's SIMD kernel: ``"f64"`` or ``"f32"``."""
+        return self._batch.precision
+
     def _carried(self) -> dict[str, Any]:
         """The episodes (a snapshot) and the Python-side random generator, for a pickle."""
         return {
@@ -281,6 +287,10 @@ class WiseEnv(_OnTaskBatch, gym.Env):
             ``cg_shift_m``, ``iyy_factor``, ``power_factor``, ``aero_factor``, ``hydro_factor``;
             ``{}`` or ``False``: the craft file's craft); None keeps the task file's. The reset's
             info reports each episode's craft under the same keys when the task randomises it.
+        precision: the precision the core's SIMD kernel evaluates the equations of motion in:
+            ``"f64"`` (``None``, the default) or ``"f32"`` (eight craft per kernel call; the state
+            and the integration stay f64, and craft stay within 1e-4 m of f64 over the take-off
+            and the flight). Craft the kernel does not take (weather, randomised craft) are f64.
 
     ``snapshot()`` returns the whole state of the episode as bytes (physics, actuators, random
     stream, episode bookkeeping); ``restore(data)`` puts it back, and stepping on is bit-identical.
@@ -303,9 +313,10 @@ class WiseEnv(_OnTaskBatch, gym.Env):
         sea_state: int | list[int] | None = None,
         wind: float | list[float] | dict[str, Any] | None = None,
         randomize: dict[str, Any] | bool | None = None,
+        precision: str | None = None,
     ) -> None:
         _check_render_mode(render_mode)
-        overrides = _overrides(sea, sea_state, wind, randomize)
+        overrides = _overrides(sea, sea_state, wind, randomize, precision)
         self._config = _Config(task, craft, hydro, dt, substeps, num_threads, overrides)
         self.render_mode = render_mode
         self._batch = self._config.batch(1, "disabled")
@@ -432,6 +443,7 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
         render_craft: index of the craft that is drawn (default 0).
         sea, sea_state, wind: the weather, as for :class:`WiseEnv` (each craft draws its own).
         randomize: the craft's variation ranges, as for :class:`WiseEnv` (each craft draws its own).
+        precision: the kernel's precision, as for :class:`WiseEnv`.
 
     Seeds (``reset(seed=...)``): an integer ``s`` seeds craft i with ``s + i`` (all must lie in
     [0, 2**64)); a sequence of ``num_envs`` integers or ``None`` seeds each craft (``None``: it keeps
@@ -461,12 +473,13 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
         sea_state: int | list[int] | None = None,
         wind: float | list[float] | dict[str, Any] | None = None,
         randomize: dict[str, Any] | bool | None = None,
+        precision: str | None = None,
     ) -> None:
         mode = _mode(autoreset_mode)
         _check_render_mode(render_mode)
         if not _is_int(num_envs):
             raise InvalidArgumentError(f"invalid argument `num_envs`: expected an integer, got {num_envs!r}")
-        overrides = _overrides(sea, sea_state, wind, randomize)
+        overrides = _overrides(sea, sea_state, wind, randomize, precision)
         self._config = _Config(task, craft, hydro, dt, substeps, num_threads, overrides)
         # The core checks num_envs (and every other argument) first.
         self._batch = self._config.batch(int(num_envs), mode.value)

@@ -242,6 +242,8 @@ class WiseVecEnv(VecEnv):
         render_craft: the craft drawn (default 0).
         sea, sea_state, wind: the weather, as for ``wise_gym.envs.WiseEnv``.
         randomize: the craft's variation ranges, as for ``wise_gym.envs.WiseEnv``.
+        precision: the kernel's precision (``"f64"``, the default, or ``"f32"``), as for
+            ``wise_gym.envs.WiseEnv``.
     """
 
     def __init__(
@@ -259,10 +261,11 @@ class WiseVecEnv(VecEnv):
         sea_state: int | list[int] | None = None,
         wind: float | list[float] | dict[str, Any] | None = None,
         randomize: dict[str, Any] | bool | None = None,
+        precision: str | None = None,
     ) -> None:
         _check_render_mode(render_mode)
         task_file = TASKS.get(task, task)
-        overrides = _overrides(sea, sea_state, wind, randomize)
+        overrides = _overrides(sea, sea_state, wind, randomize, precision)
         self._config = _Config(task_file, craft, hydro, dt, substeps, num_threads, overrides)
         self._batch = self._config.batch(num_envs, "same_step")
         if not 0 <= int(render_craft) < num_envs:

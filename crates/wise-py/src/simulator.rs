@@ -6,6 +6,7 @@ use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyUntypedArrayMethods}
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
 use wise_core::batch::{BatchConfig, BatchEngine, DEFAULT_DT, DEFAULT_SUBSTEPS};
+use wise_core::kernel::Precision;
 use wise_core::linearize::linearize;
 use wise_core::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM, STATE_NAMES};
 use wise_core::{snapshot, Environment, HydroMethod, Model, FORCE_NAMES};
@@ -63,7 +64,7 @@ impl Simulator {
 #[pymethods]
 impl Simulator {
     #[new]
-    #[pyo3(signature = (craft = "wise18", num_craft = 1, hydro = "planing", dt = DEFAULT_DT, substeps = DEFAULT_SUBSTEPS as i64, num_threads = None, seed = 0, sea = None, wind = None))]
+    #[pyo3(signature = (craft = "wise18", num_craft = 1, hydro = "planing", dt = DEFAULT_DT, substeps = DEFAULT_SUBSTEPS as i64, num_threads = None, seed = 0, sea = None, wind = None, precision = "f64"))]
     fn new(
         py: Python<'_>,
         craft: &str,
@@ -75,8 +76,10 @@ impl Simulator {
         seed: i128,
         sea: Option<&Bound<'_, PyAny>>,
         wind: Option<&Bound<'_, PyAny>>,
+        precision: &str,
     ) -> PyResult<Self> {
         let seed = seed_arg("seed", seed)?;
+        let precision = Precision::parse(precision).py()?;
         let config = BatchConfig {
             num_craft: count_arg("num_craft", num_craft)?,
             dt,
@@ -94,6 +97,7 @@ impl Simulator {
                 let model = Model::new(crate::crafts::load(&name)?, Environment::default(), method);
                 let mut engine = BatchEngine::new(model, config)?;
                 engine.set_weather(weather)?;
+                engine.set_precision(precision);
                 Ok(engine)
             })
             .py()?;
@@ -155,6 +159,14 @@ impl Simulator {
     #[getter]
     fn kernel(&self) -> PyResult<Option<&'static str>> {
         Ok(lock(&self.engine, CLASS)?.kernel_isa().map(|i| i.name()))
+    }
+
+    /// The precision the SIMD kernel evaluates the derivative in: `"f64"` (the default) or
+    /// `"f32"` (eight craft a call; the state and the integration stay f64, and the craft stay
+    /// within 1e-4 m of f64 over the take-off and the flight).
+    #[getter]
+    fn precision(&self) -> PyResult<&'static str> {
+        Ok(lock(&self.engine, CLASS)?.precision().name())
     }
 
     /// Seed of the per-craft random streams (the last `reseed`).

@@ -7,6 +7,7 @@ use numpy::{PyArray1, PyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyTuple};
 use wise_core::batch::{BatchConfig, DEFAULT_DT, DEFAULT_SUBSTEPS};
+use wise_core::kernel::Precision;
 use wise_core::task::{
     AutoReset, TaskBatch as CoreBatch, TaskConfig, TaskSnapshot, EPISODE_NAMES, OBS_NAMES, OBS_SCALES, OBS_UNITS,
     REASON_NAMES, TERM_NAMES,
@@ -85,7 +86,7 @@ impl TaskBatch {
 #[pymethods]
 impl TaskBatch {
     #[new]
-    #[pyo3(signature = (task = "takeoff", craft = "wise18", hydro = "planing", num_envs = 1, dt = DEFAULT_DT, substeps = DEFAULT_SUBSTEPS as i64, num_threads = None, autoreset_mode = "next_step", sea = None, sea_state = None, wind = None, randomize = None))]
+    #[pyo3(signature = (task = "takeoff", craft = "wise18", hydro = "planing", num_envs = 1, dt = DEFAULT_DT, substeps = DEFAULT_SUBSTEPS as i64, num_threads = None, autoreset_mode = "next_step", sea = None, sea_state = None, wind = None, randomize = None, precision = "f64"))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -101,7 +102,9 @@ impl TaskBatch {
         sea_state: Option<&Bound<'_, PyAny>>,
         wind: Option<&Bound<'_, PyAny>>,
         randomize: Option<&Bound<'_, PyAny>>,
+        precision: &str,
     ) -> PyResult<Self> {
+        let precision = Precision::parse(precision).py()?;
         let config = BatchConfig {
             num_craft: count_arg("num_envs", num_envs)?,
             dt,
@@ -121,7 +124,9 @@ impl TaskBatch {
         let batch = py
             .detach(|| -> wise_core::Result<CoreBatch> {
                 let model = Model::new(crate::crafts::load(&craft)?, Environment::default(), method);
-                CoreBatch::new(model, cfg, config, mode)
+                let mut batch = CoreBatch::new(model, cfg, config, mode)?;
+                batch.set_precision(precision);
+                Ok(batch)
             })
             .py()?;
         let tb = TaskBatch {
@@ -197,6 +202,14 @@ impl TaskBatch {
     #[getter]
     fn kernel(&self) -> PyResult<Option<&'static str>> {
         Ok(lock(&self.batch, CLASS)?.engine().kernel_isa().map(|i| i.name()))
+    }
+
+    /// The precision the SIMD kernel evaluates the derivative in: `"f64"` (the default) or
+    /// `"f32"` (eight craft a call; the state and the integration stay f64, and the craft stay
+    /// within 1e-4 m of f64 over the take-off and the flight).
+    #[getter]
+    fn precision(&self) -> PyResult<&'static str> {
+        Ok(lock(&self.batch, CLASS)?.engine().precision().name())
     }
 
     /// Control step, s.

@@ -8,7 +8,7 @@ use super::StartDistribution;
 use crate::dynamics::{ForceBreakdown, Model};
 use crate::error::{Result, WiseError};
 use crate::integrator::rk4_step;
-use crate::kernel::{FlightKernel, Isa, LaneBlock, Regime, LANES};
+use crate::kernel::{FlightKernel, Isa, LaneBlock, Precision, Regime, Vector, F4, F8, LANES, LANES32};
 use crate::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
 use crate::variation::{RandomizeConfig, Variation};
 use crate::weather::{air_relative_velocity, Weather, WeatherConfig};
@@ -38,10 +38,10 @@ fn min_len(n: usize, threads: usize) -> usize {
 }
 
 /// Craft per block of a staged step ([`BatchEngine::for_each_craft_staged`]) for `n` craft on
-/// `threads` threads: as [`min_len`], but at least one kernel group. Where the blocks fall
-/// changes no result (a craft's step depends on its own state only).
-fn block_len(n: usize, threads: usize) -> usize {
-    (n / (4 * threads.max(1))).clamp(LANES, CHUNK)
+/// `threads` threads: as [`min_len`], but at least one kernel group of `lanes` craft. Where the
+/// blocks fall changes no result (a craft's step depends on its own state only).
+fn block_len(n: usize, threads: usize, lanes: usize) -> usize {
+    (n / (4 * threads.max(1))).clamp(lanes, CHUNK)
 }
 /// Largest batch, craft.
 pub const MAX_CRAFT: usize = 1 << 22;
@@ -279,6 +279,8 @@ impl Block<'_> {
 struct Stepper<'a> {
     model: &'a Model,
     kernel: Option<&'a FlightKernel>,
+    /// The kernel's precision (its craft per group).
+    precision: Precision,
     dt: f64,
     substeps: usize,
 }
@@ -298,12 +300,13 @@ impl Stepper<'_> {
     }
 
     /// Advance every craft `k` of `b` with `controls[k]` given: those the kernel takes four at a
-    /// time, grouped by [`Regime`] (craft starting on the water apart from those clear of it, so
+    /// time (eight in f32), grouped by [`Regime`] (craft starting on the water apart from those clear of it, so
     /// that a group of flying craft skips the water's equations), each group's last padded with
     /// copies of its first lane, whose results are dropped; the others, and any lane the kernel
     /// refuses, by [`CraftMut::advance`].
     fn advance(&self, b: &mut Block<'_>, controls: &[Option<Controls>]) {
-        let mut groups = [[0usize; LANES]; 2];
+        let width = self.precision.lanes();
+        let mut groups = [[0usize; LANES32]; 2];
         let mut used = [0usize; 2];
         for (k, c) in controls.iter().enumerate() {
             let Some(c) = c else { continue };
@@ -311,8 +314,8 @@ impl Stepper<'_> {
                 let r = regime as usize;
                 groups[r][used[r]] = k;
                 used[r] += 1;
-                if used[r] == LANES {
-                    self.advance_group(b, &groups[r], LANES, controls);
+                if used[r] == width {
+                    self.advance_group(b, &groups[r][..width], width, controls);
                     used[r] = 0;
                 }
             } else {
@@ -321,7 +324,7 @@ impl Stepper<'_> {
         }
         for (group, &n) in groups.iter().zip(&used) {
             if n > 0 {
-                self.advance_group(b, group, n, controls);
+                self.advance_group(b, &group[..width], n, controls);
             }
         }
     }
@@ -329,19 +332,34 @@ impl Stepper<'_> {
     /// The kernel's step of the craft `group[..used]` of `b`; a lane it refuses (a non-finite
     /// result, or the hull reached the water where the kernel has no water forces) is done again
     /// by the scalar path from its start state, which the kernel left untouched.
-    fn advance_group(&self, b: &mut Block<'_>, group: &[usize; LANES], used: usize, controls: &[Option<Controls>]) {
+    fn advance_group(&self, b: &mut Block<'_>, group: &[usize], used: usize, controls: &[Option<Controls>]) {
+        match self.precision {
+            Precision::F64 => self.advance_lanes::<F4, LANES>(b, group, used, controls, FlightKernel::step),
+            Precision::F32 => self.advance_lanes::<F8, LANES32>(b, group, used, controls, FlightKernel::step32),
+        }
+    }
+
+    /// [`Stepper::advance_group`] in the precision of `V`, whose kernel call is `step`.
+    #[inline(always)]
+    fn advance_lanes<V: Vector, const L: usize>(
+        &self,
+        b: &mut Block<'_>,
+        group: &[usize],
+        used: usize,
+        controls: &[Option<Controls>],
+        step: impl Fn(&FlightKernel, &LaneBlock<V>, f64, usize) -> ([V::Wide; STATE_DIM], [bool; L]),
+    ) {
         let kernel = self.kernel.expect("only called with a kernel");
         let craft = |l: usize| group[if l < used { l } else { 0 }];
         let command = |l: usize| controls[craft(l)].expect("a craft with commands");
-        let lanes = LaneBlock::gather(
-            std::array::from_fn(|l| &b.states[craft(l)]),
-            std::array::from_fn(|l| (command(l).throttle, command(l).elevator)),
-        );
-        let (y, good) = kernel.step(&lanes, self.dt, self.substeps);
+        let states: [&StateVector; L] = std::array::from_fn(|l| &b.states[craft(l)]);
+        let commands: [(f64, f64); L] = std::array::from_fn(|l| (command(l).throttle, command(l).elevator));
+        let lanes = LaneBlock::<V>::gather(&states, &commands);
+        let (y, good) = step(kernel, &lanes, self.dt, self.substeps);
         for l in 0..used {
             let k = group[l];
             if good[l] {
-                b.states[k] = StateVector::from_fn(|j, _| y[j].0[l]);
+                b.states[k] = StateVector::from_fn(|j, _| V::wide_lane(y[j], l));
             } else {
                 b.craft(k).advance(self.model, &command(l), self.dt, self.substeps);
             }
@@ -449,6 +467,8 @@ pub struct BatchEngine {
     kernel: Option<FlightKernel>,
     /// Whether steps use the kernel where it applies (default true).
     use_kernel: bool,
+    /// The kernel's precision (default f64).
+    precision: Precision,
 }
 
 impl std::fmt::Debug for BatchEngine {
@@ -522,6 +542,7 @@ impl BatchEngine {
             start: StartDistribution::default(),
             kernel: FlightKernel::new(&model),
             use_kernel: true,
+            precision: Precision::F64,
             model,
             config,
             pool,
@@ -582,6 +603,20 @@ impl BatchEngine {
     /// seed and actions. A switch for benchmarks and tests that compare the two.
     pub fn set_kernel(&mut self, enabled: bool) {
         self.use_kernel = enabled;
+    }
+
+    /// The precision the SIMD kernel evaluates the derivative in ([`Precision`]; default f64):
+    /// in f32 it takes eight craft a call, and its craft stay within 1e-4 m of f64 over the
+    /// take-off and the flight (`tests/kernel_f32.rs`). The state and the RK4 sums are f64 in
+    /// both, and the scalar path is f64 always. A craft's trajectory still depends only on its
+    /// own state, seed and actions.
+    pub fn set_precision(&mut self, precision: Precision) {
+        self.precision = precision;
+    }
+
+    /// The kernel's precision.
+    pub fn precision(&self) -> Precision {
+        self.precision
     }
 
     /// The instruction set the SIMD kernel runs on, `None` when steps use the scalar path only
@@ -897,7 +932,11 @@ impl BatchEngine {
         let n = end - start;
         let threads = self.pool.current_num_threads();
         let serial = n < self.serial_below();
-        let len = if serial { CHUNK } else { block_len(n, threads) };
+        let len = if serial {
+            CHUNK
+        } else {
+            block_len(n, threads, self.precision.lanes())
+        };
         // The sink's part of each block, split off the front.
         let mut parts = Vec::with_capacity(n.div_ceil(len));
         let mut rest = sink;
@@ -911,6 +950,7 @@ impl BatchEngine {
         let stepper = Stepper {
             model: &self.model,
             kernel: self.kernel.as_ref().filter(|_| self.use_kernel),
+            precision: self.precision,
             dt: self.config.dt,
             substeps: self.config.substeps,
         };

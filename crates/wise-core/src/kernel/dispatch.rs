@@ -10,7 +10,10 @@
 
 use super::flight::{self, FlightConstants, LaneBlock};
 use super::lanes::{F4, LANES, M4};
+use super::lanes32::{F8, LANES32, M8};
+use super::vector::Wide8;
 use crate::dynamics::Model;
+use crate::error::{Result, WiseError};
 use crate::state::STATE_DIM;
 
 /// An instruction set the kernel is compiled for.
@@ -48,6 +51,54 @@ impl Isa {
         match self {
             Isa::Avx2Fma => "avx2+fma",
             Isa::Baseline => "baseline",
+        }
+    }
+}
+
+/// The precision the kernel evaluates the derivative in. The state and the RK4 sums are f64
+/// in both; the scalar path (weather, varied craft, held craft, lanes the kernel refuses) is
+/// f64 always.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Precision {
+    /// Four f64 lanes (the default): within 1.3e-13 of the scalar path over whole take-offs
+    /// (`tests/kernel_episodes.rs`).
+    #[default]
+    F64,
+    /// Eight f32 lanes: the derivative's arithmetic in single precision
+    /// (`tests/kernel_f32.rs` holds take-offs and flights within 1e-4 m of f64).
+    F32,
+}
+
+impl Precision {
+    /// Every precision, by name.
+    pub const ALL: [Precision; 2] = [Precision::F64, Precision::F32];
+
+    /// Its name: `"f64"` or `"f32"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Precision::F64 => "f64",
+            Precision::F32 => "f32",
+        }
+    }
+
+    /// The precision named `name` (`"f64"` or `"f32"`); an error naming `precision` otherwise.
+    pub fn parse(name: &str) -> Result<Precision> {
+        Precision::ALL.into_iter().find(|p| p.name() == name).ok_or_else(|| {
+            WiseError::argument(
+                "precision",
+                format!(
+                    "expected one of {:?}, got {name:?}",
+                    Precision::ALL.map(Precision::name)
+                ),
+            )
+        })
+    }
+
+    /// Craft per kernel call: 4 in f64, 8 in f32.
+    pub fn lanes(self) -> usize {
+        match self {
+            Precision::F64 => LANES,
+            Precision::F32 => LANES32,
         }
     }
 }
@@ -93,7 +144,7 @@ impl FlightKernel {
     /// their new states (`[j].0[l]` entry j of lane l) and which lanes are good (result finite
     /// and, unless the kernel covers the water, hull clear of it at every stage). A lane that is
     /// not good must be recomputed by the scalar path from its start state.
-    pub fn step(&self, block: &LaneBlock, dt: f64, substeps: usize) -> ([F4; STATE_DIM], [bool; LANES]) {
+    pub fn step(&self, block: &LaneBlock<F4>, dt: f64, substeps: usize) -> ([F4; STATE_DIM], [bool; LANES]) {
         let (y, good) = match self.isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2Fma => {
@@ -108,13 +159,56 @@ impl FlightKernel {
         };
         (y, good.to_bools())
     }
+
+    /// [`FlightKernel::step`] with the derivative in f32 over [`LANES32`] craft (the state and
+    /// the RK4 sums in f64, [`Precision::F32`]).
+    pub fn step32(&self, block: &LaneBlock<F8>, dt: f64, substeps: usize) -> ([Wide8; STATE_DIM], [bool; LANES32]) {
+        let (y, good) = match self.isa {
+            #[cfg(target_arch = "x86_64")]
+            Isa::Avx2Fma => {
+                #[allow(unsafe_code)]
+                // SAFETY: `Isa::Avx2Fma` is only ever stored by `with_isa`, after
+                // `is_x86_feature_detected!` found AVX2 and FMA on this CPU.
+                unsafe {
+                    step32_avx2(&self.constants, &block.state, &block.controls, dt, substeps)
+                }
+            }
+            _ => step32_baseline(&self.constants, &block.state, &block.controls, dt, substeps),
+        };
+        (y, good.to_bools())
+    }
+}
+
+/// [`flight::step_lanes`] in f32 compiled for AVX2 and FMA.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+fn step32_avx2(
+    k: &FlightConstants,
+    s: &[Wide8; STATE_DIM],
+    c: &[F8; 2],
+    dt: f64,
+    substeps: usize,
+) -> ([Wide8; STATE_DIM], M8) {
+    flight::step_lanes::<F8>(k, s, c, dt, substeps)
+}
+
+/// [`flight::step_lanes`] in f32 compiled for the target's baseline.
+#[inline(never)]
+fn step32_baseline(
+    k: &FlightConstants,
+    s: &[Wide8; STATE_DIM],
+    c: &[F8; 2],
+    dt: f64,
+    substeps: usize,
+) -> ([Wide8; STATE_DIM], M8) {
+    flight::step_lanes::<F8>(k, s, c, dt, substeps)
 }
 
 /// [`flight::step_lanes`] compiled for AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 fn step_avx2(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; 2], dt: f64, substeps: usize) -> ([F4; STATE_DIM], M4) {
-    flight::step_lanes(k, s, c, dt, substeps)
+    flight::step_lanes::<F4>(k, s, c, dt, substeps)
 }
 
 /// [`flight::step_lanes`] compiled for the target's baseline.
@@ -126,5 +220,5 @@ fn step_baseline(
     dt: f64,
     substeps: usize,
 ) -> ([F4; STATE_DIM], M4) {
-    flight::step_lanes(k, s, c, dt, substeps)
+    flight::step_lanes::<F4>(k, s, c, dt, substeps)
 }

@@ -12,8 +12,8 @@
 //! differences from the scalar path are the transcendental functions ([`super::math`] against
 //! the platform's libm), a few ulp each.
 
-use super::lanes::{F4, LANES, M4};
-use super::math::{atan, atan2, cbrt, exp, sin_cos};
+use super::lanes::LANES;
+use super::vector::{minus, over, LaneMask, Vector};
 use super::water::{self, WaterConstants};
 use crate::actuators::Actuators;
 use crate::aero::stall::Separation;
@@ -105,8 +105,8 @@ impl FlightConstants {
     /// Height of the lowest keel corner above the calm water, m, at CG height `h` and pitch
     /// (sinθ, cosθ) (as [`crate::hydro::hull::lowest_point_height`]).
     #[inline(always)]
-    fn lowest_point(&self, h: F4, st: F4, ct: F4) -> F4 {
-        let mut low = F4::splat(f64::INFINITY);
+    fn lowest_point<V: Vector>(&self, h: V, st: V, ct: V) -> V {
+        let mut low = V::splat(f64::INFINITY);
         for &(x, z) in &self.keel_corners {
             low = low.min(h + st * x - ct * z);
         }
@@ -146,38 +146,38 @@ impl FlightConstants {
 /// [`Separation::weight`] over lanes: σ = n/(1 + n), n = c(E + 1/E) + c², E = e^(M|α|); 1 where
 /// n overflows.
 #[inline(always)]
-fn separation(sep: &Separation, alpha: F4) -> F4 {
-    let e = exp(alpha.abs() * sep.sharpness);
-    let n = (e + 1.0 / e) * sep.c + sep.c * sep.c;
-    n.is_finite().select(n / (n + 1.0), F4::splat(1.0))
+fn separation<V: Vector>(sep: &Separation, alpha: V) -> V {
+    let e = (alpha.abs() * sep.sharpness).exp();
+    let n = (e + over(1.0, e)) * sep.c + sep.c * sep.c;
+    n.is_finite().select(n / (n + 1.0), V::splat(1.0))
 }
 
 /// Flat-plate lift and drag from (sin α, cos α): (2 sign(s) s² c, 2 s²)
 /// ([`crate::aero::stall::flat_plate_sc`]).
 #[inline(always)]
-fn flat_plate(s: F4, c: F4) -> (F4, F4) {
+fn flat_plate<V: Vector>(s: V, c: V) -> (V, V) {
     let s2 = s * s;
     (s.signum() * 2.0 * s2 * c, s2 * 2.0)
 }
 
 /// 1/(c₀ + c₁x + c₂x²) ([`crate::aero::ground_effect::inverse_quadratic`]).
 #[inline(always)]
-fn inverse_quadratic(c: [f64; 3], x: F4) -> F4 {
-    1.0 / ((x * c[2] + c[1]) * x + c[0])
+fn inverse_quadratic<V: Vector>(c: [f64; 3], x: V) -> V {
+    over(1.0, (x * c[2] + c[1]) * x + c[0])
 }
 
 /// Thrust, N, at throttle setting `throttle` and forward airspeed `v` ([`Propulsion::thrust_at_power`]
 /// at power factor 1 and ρ > 0), with the Newton iteration of the actuator disk run on each lane
-/// until that lane's own stopping test holds, as the scalar loop does.
+/// until that lane's own stopping test holds ([`Vector::NEWTON_TOLERANCE`]), as the scalar loop does.
 #[inline(always)]
-fn thrust(p: &Propulsion, rho: f64, throttle: F4, v: F4) -> F4 {
+fn thrust<V: Vector>(p: &Propulsion, rho: f64, throttle: V, v: V) -> V {
     let pw = throttle.clamp(0.0, 1.0) * p.power;
-    let v = v.max(F4::splat(0.0));
+    let v = v.max(V::splat(0.0));
     match p.law {
         ThrustLaw::Paper { speed_constant } => pw / (v + speed_constant),
         ThrustLaw::ActuatorDisk { disk_area } => {
             let k = 2.0 * rho * disk_area;
-            let zero = F4::splat(0.0);
+            let zero = V::splat(0.0);
             if k.is_nan() || k <= 0.0 {
                 return zero;
             }
@@ -189,16 +189,16 @@ fn thrust(p: &Propulsion, rho: f64, throttle: F4, v: F4) -> F4 {
             let mut w = if low_bound.all() {
                 pk / v2
             } else {
-                low_bound.select(pk / v2, cbrt(pk))
+                low_bound.select(pk / v2, pk.cbrt())
             };
-            let mut active = M4::splat(true);
+            let mut active = V::Mask::splat(true);
             for _ in 0..crate::propulsion::MOMENTUM_NEWTON_STEPS {
                 let s = v + w;
                 let f = w * k * s * s - pw;
                 let df = s * k * (s + w * 2.0);
                 let step = f / df;
                 w = active.select(w - step, w);
-                active = active & !step.abs().le(w * 1e-12);
+                active = active & !step.abs().le(w * V::NEWTON_TOLERANCE);
                 if !active.any() {
                     break;
                 }
@@ -212,14 +212,14 @@ fn thrust(p: &Propulsion, rho: f64, throttle: F4, v: F4) -> F4 {
 /// which lanes the kernel may keep: all with the water's forces, otherwise those whose hull is
 /// clear of the water by [`CLEARANCE_MARGIN`] at `s` (their water forces are zero).
 #[inline(always)]
-fn derivative(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; CONTROL_DIM]) -> ([F4; STATE_DIM], M4) {
+fn derivative<V: Vector>(k: &FlightConstants, s: &[V; STATE_DIM], c: &[V; CONTROL_DIM]) -> ([V; STATE_DIM], V::Mask) {
     let a = &k.aero;
     let ge = &a.ground_effect;
-    let (st, ct) = sin_cos(s[THETA]);
+    let (st, ct) = s[THETA].sin_cos();
     let low = k.lowest_point(s[H], st, ct);
     let (hydro, kept) = match &k.water {
-        Some(wk) => (water::forces(wk, s, st, ct, low), M4::splat(true)),
-        None => (water::Force4::ZERO, low.ge(F4::splat(CLEARANCE_MARGIN))),
+        Some(wk) => (water::forces(wk, s, st, ct, low), V::Mask::splat(true)),
+        None => (water::LaneForce::zero(), low.ge(V::splat(CLEARANCE_MARGIN))),
     };
     // The wing's height (Craft::wing_height_sc) and the air-relative velocity in calm air with a
     // head wind (weather::air_relative_velocity with the air at rest: v_h = −W, v_up = 0).
@@ -228,8 +228,8 @@ fn derivative(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; CONTROL_DIM]) -
     let ua = s[U] - (ct * vh + st * 0.0);
     let wa = s[W] - (st * vh - ct * 0.0);
     let airspeed = (ua * ua + wa * wa).sqrt();
-    let alpha = atan2(wa, ua);
-    let zero = F4::splat(0.0);
+    let alpha = wa.atan2(ua);
+    let zero = V::splat(0.0);
     let flying = airspeed.gt(zero);
     let (sa, ca) = (wa / airspeed, ua / airspeed);
 
@@ -237,26 +237,26 @@ fn derivative(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; CONTROL_DIM]) -
     let sin_chord = sa * a.incidence_sin_cos.1 + ca * a.incidence_sin_cos.0;
     let h_c = wing_height * a.inv_chord + sin_chord * ge.chord_point;
     let h_pos = h_c.max(zero);
-    let phi = 1.0 - inverse_quadratic(ge.induced, h_pos);
-    let k_lift = 1.0 + inverse_quadratic(ge.lift, h_pos);
+    let phi = minus(1.0, inverse_quadratic(ge.induced, h_pos));
+    let k_lift = inverse_quadratic(ge.lift, h_pos) + 1.0;
     let slope = k_lift * a.wing_slope_free;
     let alpha_w = alpha + a.alpha_w_offset;
     let cl_attached = slope * alpha_w;
     let sep = separation(&a.wing_separation, alpha_w);
     let (so, co) = a.wing_offset_sin_cos;
     let (plate_cl, plate_cd) = flat_plate(sa * co + ca * so, ca * co - sa * so);
-    let wing_cl = (1.0 - sep) * cl_attached + sep * plate_cl;
-    let wing_cd = (((1.0 - sep) * phi * cl_attached * cl_attached) * a.wing_induced + a.cd0) + sep * plate_cd;
+    let wing_cl = minus(1.0, sep) * cl_attached + sep * plate_cl;
+    let wing_cd = ((minus(1.0, sep) * phi * cl_attached * cl_attached) * a.wing_induced + a.cd0) + sep * plate_cd;
     let downwash = phi * a.downwash_gain * wing_cl;
-    let inv_v = 1.0 / airspeed.max(F4::splat(MIN_RATE_AIRSPEED));
+    let inv_v = over(1.0, airspeed.max(V::splat(MIN_RATE_AIRSPEED)));
     let alpha_t = (((alpha + a.tail_incidence) - downwash) + s[ELEVATOR] * a.elevator_effectiveness)
-        + atan(s[Q] * -a.tail_x * inv_v);
+        + (s[Q] * -a.tail_x * inv_v).atan();
     let tail_attached = alpha_t * a.tail_slope;
     let sep_t = separation(&a.tail_separation, alpha_t);
-    let (sin_t, cos_t) = sin_cos(alpha_t);
+    let (sin_t, cos_t) = alpha_t.sin_cos();
     let (plate_cl_t, plate_cd_t) = flat_plate(sin_t, cos_t);
-    let tail_cl = (1.0 - sep_t) * tail_attached + sep_t * plate_cl_t;
-    let tail_cd = (1.0 - sep_t) * tail_attached * tail_attached * a.tail_induced + sep_t * plate_cd_t;
+    let tail_cl = minus(1.0, sep_t) * tail_attached + sep_t * plate_cl_t;
+    let tail_cd = minus(1.0, sep_t) * tail_attached * tail_attached * a.tail_induced + sep_t * plate_cd_t;
     let (wx, wz) = (wing_cl * sa - wing_cd * ca, -wing_cl * ca - wing_cd * sa);
     let (tx, tz) = (tail_cl * sa - tail_cd * ca, -tail_cl * ca - tail_cd * sa);
     let q_hat = s[Q] * (0.5 * a.chord) * inv_v;
@@ -303,24 +303,30 @@ fn derivative(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; CONTROL_DIM]) -
 
 /// `y + k·h` over every state entry.
 #[inline(always)]
-fn axpy(y: &[F4; STATE_DIM], k: &[F4; STATE_DIM], h: f64) -> [F4; STATE_DIM] {
+fn axpy<W: Copy + std::ops::Add<Output = W> + std::ops::Mul<f64, Output = W>>(
+    y: &[W; STATE_DIM],
+    k: &[W; STATE_DIM],
+    h: f64,
+) -> [W; STATE_DIM] {
     std::array::from_fn(|i| y[i] + k[i] * h)
 }
 
 /// One control step of `substeps` RK4 steps of `dt` s from the lanes `s` under the commands `c`
-/// held over it ([`crate::integrator::rk4_step`]'s arithmetic). Returns the lanes' new states and
-/// which lanes are good: every entry of the result finite and, without the water's forces, the
-/// hull clear by [`CLEARANCE_MARGIN`] at every stage state. Lanes that are not good must be recomputed by the scalar path.
+/// held over it ([`crate::integrator::rk4_step`]'s arithmetic), the state and the sums in f64
+/// ([`Vector::Wide`]) and the derivative in the lanes' precision. Returns the lanes' new states
+/// and which lanes are good: every entry of the result finite and, without the water's forces,
+/// the hull clear by [`CLEARANCE_MARGIN`] at every stage state. Lanes that are not good must be
+/// recomputed by the scalar path.
 #[inline(always)]
-pub fn step_lanes(
+pub fn step_lanes<V: Vector>(
     k: &FlightConstants,
-    s: &[F4; STATE_DIM],
-    c: &[F4; CONTROL_DIM],
+    s: &[V::Wide; STATE_DIM],
+    c: &[V; CONTROL_DIM],
     dt: f64,
     substeps: usize,
-) -> ([F4; STATE_DIM], M4) {
+) -> ([V::Wide; STATE_DIM], V::Mask) {
     let mut y = *s;
-    let mut good = M4::splat(true);
+    let mut good = V::Mask::splat(true);
     // The four stages in one loop, so that the derivative is compiled once: stage i is evaluated
     // at y + kᵢ₋₁ · OFFSET[i−1] and weighs in by WEIGHT[i], summed as ((k₁ + 2k₂) + 2k₃) + k₄.
     const WEIGHT: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
@@ -329,7 +335,8 @@ pub fn step_lanes(
         let mut stage = y;
         let mut sum = y;
         for i in 0..4 {
-            let (ki, kept) = derivative(k, &stage, c);
+            let (d, kept) = derivative(k, &stage.map(V::narrow), c);
+            let ki = d.map(V::widen);
             good = good & kept;
             sum = if i == 0 {
                 ki
@@ -347,35 +354,37 @@ pub fn step_lanes(
         }
     }
     for v in &y {
-        good = good & v.is_finite();
+        good = good & V::wide_is_finite(*v);
     }
     (y, good)
 }
 
-/// The lanes of one kernel call: states and commands in structure-of-arrays form.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LaneBlock {
-    /// `state[j].0[l]`: entry j of lane l's state.
-    pub state: [F4; STATE_DIM],
+/// The lanes of one kernel call: states (f64) and commands in structure-of-arrays form, in the
+/// derivative's precision `V` ([`super::F4`] or [`super::F8`]).
+#[derive(Debug, Clone, Copy)]
+pub struct LaneBlock<V: Vector> {
+    /// Entry j of lane l's state: `V::wide_lane(state[j], l)`.
+    pub state: [V::Wide; STATE_DIM],
     /// `controls[0]`: throttle commands; `controls[1]`: elevator commands, rad.
-    pub controls: [F4; CONTROL_DIM],
+    pub controls: [V; CONTROL_DIM],
 }
 
-impl LaneBlock {
-    /// Lanes from [`LANES`] states and commands.
-    pub fn gather(states: [&StateVector; LANES], controls: [(f64, f64); LANES]) -> Self {
+impl<V: Vector> LaneBlock<V> {
+    /// Lanes from `V::LANES` states and commands.
+    pub fn gather(states: &[&StateVector], controls: &[(f64, f64)]) -> Self {
+        assert!(
+            states.len() == V::LANES && controls.len() == V::LANES,
+            "one state and command per lane"
+        );
         LaneBlock {
-            state: std::array::from_fn(|j| F4(std::array::from_fn(|l| states[l][j]))),
-            controls: [
-                F4(std::array::from_fn(|l| controls[l].0)),
-                F4(std::array::from_fn(|l| controls[l].1)),
-            ],
+            state: std::array::from_fn(|j| V::wide_from_fn(|l| states[l][j])),
+            controls: [V::from_fn(|l| controls[l].0), V::from_fn(|l| controls[l].1)],
         }
     }
 
     /// Lane `l`'s state.
     pub fn lane(&self, l: usize) -> StateVector {
-        StateVector::from_fn(|j, _| self.state[j].0[l])
+        StateVector::from_fn(|j, _| V::wide_lane(self.state[j], l))
     }
 }
 

@@ -17,8 +17,7 @@
 
 use std::sync::Arc;
 
-use super::lanes::{F4, LANES, M4};
-use super::math::{atan2, ln, powf, sin_cos};
+use super::vector::{minus, over, LaneMask, Vector};
 use crate::craft::Craft;
 use crate::dynamics::Model;
 use crate::hydro::friction::{schoenherr_cf, schoenherr_table, MAX_TABLE_REYNOLDS, MIN_REYNOLDS};
@@ -26,6 +25,9 @@ use crate::hydro::hydrostatics::Immersion;
 use crate::hydro::planing::{validity, SHUFORD_TRIM_DEG};
 use crate::hydro::{damping_coefficient, HydroMethod, PLANING_CV_BLEND, PLANING_TRIM_BLEND_DEG};
 use crate::state::{H, Q, STATE_DIM, THETA, U, W};
+
+/// The most lanes of any [`Vector`] (the scratch width of the table gathers).
+const MAX_LANES: usize = 8;
 
 /// Everything about the hull and the water that the wet equations need, hoisted once per
 /// engine.
@@ -102,26 +104,30 @@ impl WaterConstants {
 
 /// A body-axis force over lanes: (X, Z, M), N and N m.
 #[derive(Debug, Clone, Copy)]
-pub struct Force4 {
+pub struct LaneForce<V> {
     /// Along body x, N.
-    pub fx: F4,
+    pub fx: V,
     /// Along body z (down), N.
-    pub fz: F4,
+    pub fz: V,
     /// Pitching moment, N m.
-    pub m: F4,
+    pub m: V,
 }
 
-impl Force4 {
+impl<V: Vector> LaneForce<V> {
     /// No force on any lane.
-    pub const ZERO: Force4 = Force4 {
-        fx: F4([0.0; LANES]),
-        fz: F4([0.0; LANES]),
-        m: F4([0.0; LANES]),
-    };
+    #[inline(always)]
+    pub fn zero() -> Self {
+        let zero = V::splat(0.0);
+        LaneForce {
+            fx: zero,
+            fz: zero,
+            m: zero,
+        }
+    }
 
     #[inline(always)]
-    fn plus(self, o: Force4) -> Force4 {
-        Force4 {
+    fn plus(self, o: Self) -> Self {
+        LaneForce {
             fx: self.fx + o.fx,
             fz: self.fz + o.fz,
             m: self.m + o.m,
@@ -129,8 +135,8 @@ impl Force4 {
     }
 
     #[inline(always)]
-    fn scaled(self, k: F4) -> Force4 {
-        Force4 {
+    fn scaled(self, k: V) -> Self {
+        LaneForce {
             fx: self.fx * k,
             fz: self.fz * k,
             m: self.m * k,
@@ -139,9 +145,9 @@ impl Force4 {
 
     /// This force on the lanes of `keep`, zero on the others.
     #[inline(always)]
-    fn only(self, keep: M4) -> Force4 {
-        let zero = F4::splat(0.0);
-        Force4 {
+    fn only(self, keep: V::Mask) -> Self {
+        let zero = V::splat(0.0);
+        LaneForce {
             fx: keep.select(self.fx, zero),
             fz: keep.select(self.fz, zero),
             m: keep.select(self.m, zero),
@@ -151,10 +157,10 @@ impl Force4 {
     /// [`crate::hydro::BodyForce::from_earth_sc`]: an Earth-frame force (horizontal `fh`
     /// forward, vertical `fv` up) at body point (x, z).
     #[inline(always)]
-    fn from_earth(fh: F4, fv: F4, x: F4, z: F4, st: F4, ct: F4) -> Force4 {
+    fn from_earth(fh: V, fv: V, x: V, z: V, st: V, ct: V) -> Self {
         let fx = fh * ct + fv * st;
         let fz = fh * st - fv * ct;
-        Force4 {
+        LaneForce {
             fx,
             fz,
             m: z * fx - x * fz,
@@ -164,23 +170,23 @@ impl Force4 {
 
 /// One part's immersion over lanes ([`crate::hydro::hydrostatics::Immersion`]).
 #[derive(Debug, Clone, Copy)]
-struct Immersion4 {
-    volume: F4,
-    volume_x: F4,
-    volume_z: F4,
-    wetted_area: F4,
-    waterplane: F4,
-    waterplane_x: F4,
-    waterplane_xx: F4,
-    wetted_length: F4,
+struct LaneImmersion<V> {
+    volume: V,
+    volume_x: V,
+    volume_z: V,
+    wetted_area: V,
+    waterplane: V,
+    waterplane_x: V,
+    waterplane_xx: V,
+    wetted_length: V,
 }
 
-impl Immersion4 {
+impl<V: Vector> LaneImmersion<V> {
     /// The centroid (x, z), m; (0, 0) where nothing is immersed.
     #[inline(always)]
-    fn centroid(&self) -> (F4, F4) {
-        let some = self.volume.gt(F4::splat(0.0));
-        let zero = F4::splat(0.0);
+    fn centroid(&self) -> (V, V) {
+        let some = self.volume.gt(V::splat(0.0));
+        let zero = V::splat(0.0);
         (
             some.select(self.volume_x / self.volume, zero),
             some.select(self.volume_z / self.volume, zero),
@@ -189,37 +195,37 @@ impl Immersion4 {
 
     /// Buoyancy ρ g D up through the centroid (the scalar `buoyancy`).
     #[inline(always)]
-    fn buoyancy(&self, rho_g: f64, st: F4, ct: F4) -> Force4 {
+    fn buoyancy(&self, rho_g: f64, st: V, ct: V) -> LaneForce<V> {
         let (cx, cz) = self.centroid();
-        let zero = F4::splat(0.0);
-        Force4::from_earth(zero, self.volume * rho_g, cx, cz, st, ct).only(self.volume.gt(zero))
+        let zero = V::splat(0.0);
+        LaneForce::from_earth(zero, self.volume * rho_g, cx, cz, st, ct).only(self.volume.gt(zero))
     }
 }
 
 /// Forebody and afterbody immersions of the lanes of `wet` at the lanes' (h, θ), by the craft's
 /// tables; zero on the other lanes.
 #[inline(always)]
-fn immersions(craft: &Craft, s: &[F4; STATE_DIM], wet: M4) -> (Immersion4, Immersion4) {
-    let mut fore = [[0.0; LANES]; Immersion::CHANNELS];
-    let mut aft = [[0.0; LANES]; Immersion::CHANNELS];
-    for l in 0..LANES {
+fn immersions<V: Vector>(craft: &Craft, s: &[V; STATE_DIM], wet: V::Mask) -> (LaneImmersion<V>, LaneImmersion<V>) {
+    let mut fore = [[0.0; MAX_LANES]; Immersion::CHANNELS];
+    let mut aft = [[0.0; MAX_LANES]; Immersion::CHANNELS];
+    for l in 0..V::LANES {
         if wet.lane(l) {
-            let (f, a) = craft.tables.lookup(s[H].0[l], s[THETA].0[l]);
+            let (f, a) = craft.tables.lookup(s[H].lane(l), s[THETA].lane(l));
             for (c, (fv, av)) in f.to_array().into_iter().zip(a.to_array()).enumerate() {
                 fore[c][l] = fv;
                 aft[c][l] = av;
             }
         }
     }
-    let part = |p: [[f64; LANES]; Immersion::CHANNELS]| Immersion4 {
-        volume: F4(p[0]),
-        volume_x: F4(p[1]),
-        volume_z: F4(p[2]),
-        wetted_area: F4(p[3]),
-        waterplane: F4(p[4]),
-        waterplane_x: F4(p[5]),
-        waterplane_xx: F4(p[6]),
-        wetted_length: F4(p[7]),
+    let part = |p: [[f64; MAX_LANES]; Immersion::CHANNELS]| LaneImmersion {
+        volume: V::from_fn(|l| p[0][l]),
+        volume_x: V::from_fn(|l| p[1][l]),
+        volume_z: V::from_fn(|l| p[2][l]),
+        wetted_area: V::from_fn(|l| p[3][l]),
+        waterplane: V::from_fn(|l| p[4][l]),
+        waterplane_x: V::from_fn(|l| p[5][l]),
+        waterplane_xx: V::from_fn(|l| p[6][l]),
+        wetted_length: V::from_fn(|l| p[7][l]),
     };
     (part(fore), part(aft))
 }
@@ -229,45 +235,33 @@ fn immersions(craft: &Craft, s: &[F4; STATE_DIM], wet: M4) -> (Immersion4, Immer
 /// the lanes' [`ln`] (a few ulp from libm's `log10`, which moves C_f by about 1e-14 of itself).
 /// Lanes beyond the table (Re above [`MAX_TABLE_REYNOLDS`], or NaN) take the scalar function.
 #[inline(always)]
-fn schoenherr(re: F4, on: M4) -> F4 {
-    let re = on.select(re.max(F4::splat(MIN_REYNOLDS)), F4::splat(MIN_REYNOLDS));
-    if !(re.le(F4::splat(MAX_TABLE_REYNOLDS)).all()) {
-        return F4(std::array::from_fn(|l| {
-            if on.lane(l) {
-                schoenherr_cf(re.0[l])
-            } else {
-                0.0
-            }
-        }));
+fn schoenherr<V: Vector>(re: V, on: V::Mask) -> V {
+    let re = on.select(re.max(V::splat(MIN_REYNOLDS)), V::splat(MIN_REYNOLDS));
+    if !(re.le(V::splat(MAX_TABLE_REYNOLDS)).all()) {
+        return V::from_fn(|l| if on.lane(l) { schoenherr_cf(re.lane(l)) } else { 0.0 });
     }
     let (axis, inv_sqrt) = schoenherr_table();
     let last = (axis.n - 1) as f64;
-    let f = ((ln(re) * std::f64::consts::LOG10_E - axis.start) / axis.step).clamp(0.0, last);
-    let mut lo = [0.0; LANES];
-    let mut hi = [0.0; LANES];
-    let mut at = [0.0; LANES];
-    for l in 0..LANES {
-        let i = (f.0[l] as usize).min(axis.n - 2);
-        lo[l] = inv_sqrt[i];
-        hi[l] = inv_sqrt[i + 1];
-        at[l] = i as f64;
-    }
-    let (lo, hi) = (F4(lo), F4(hi));
-    let x = lo + (hi - lo) * (f - F4(at));
-    on.select(1.0 / (x * x), F4::splat(0.0))
+    let f = ((re.ln() * std::f64::consts::LOG10_E - axis.start) / axis.step).clamp(0.0, last);
+    let node = |l: usize| (f.lane(l) as usize).min(axis.n - 2);
+    let lo = V::from_fn(|l| inv_sqrt[node(l)]);
+    let hi = V::from_fn(|l| inv_sqrt[node(l) + 1]);
+    let at = V::from_fn(|l| node(l) as f64);
+    let x = lo + (hi - lo) * (f - at);
+    on.select(over(1.0, x * x), V::splat(0.0))
 }
 
 /// Skin friction of an immersion at body speed `u` (the scalar `skin_friction`), on the lanes of
 /// `wet`.
 #[inline(always)]
-fn skin_friction(k: &WaterConstants, im: &Immersion4, u: F4, wet: M4) -> Force4 {
-    let zero = F4::splat(0.0);
+fn skin_friction<V: Vector>(k: &WaterConstants, im: &LaneImmersion<V>, u: V, wet: V::Mask) -> LaneForce<V> {
+    let zero = V::splat(0.0);
     let on = wet & im.wetted_area.gt(zero) & !u.eq(zero);
     let re = u.abs() * im.wetted_length / k.nu;
     let cf = schoenherr(re, on) + k.roughness;
     let fx = -(u * (0.5 * k.rho)) * u.abs() * im.wetted_area * cf;
     let (_, cz) = im.centroid();
-    Force4 {
+    LaneForce {
         fx,
         fz: zero,
         m: cz * fx,
@@ -277,33 +271,33 @@ fn skin_friction(k: &WaterConstants, im: &Immersion4, u: F4, wet: M4) -> Force4 
 
 /// [`crate::smooth::smoothstep`] over lanes.
 #[inline(always)]
-fn smoothstep(x: F4, lo: f64, hi: f64) -> F4 {
+fn smoothstep<V: Vector>(x: V, lo: f64, hi: f64) -> V {
     let t = ((x - lo) / (hi - lo)).clamp(0.0, 1.0);
-    t * t * (3.0 - t * 2.0)
+    t * t * minus(3.0, t * 2.0)
 }
 
 /// Savitsky's deadrise correction C_Lβ = C_L0 − 0.0065 β C_L0^0.6, floored at 0, 0 where
 /// C_L0 ≤ 0 ([`crate::hydro::planing::deadrise_lift`]).
 #[inline(always)]
-fn deadrise_lift(c_l0: F4, beta_deg: f64) -> F4 {
-    let zero = F4::splat(0.0);
+fn deadrise_lift<V: Vector>(c_l0: V, beta_deg: f64) -> V {
+    let zero = V::splat(0.0);
     let positive = c_l0.gt(zero);
-    let safe = positive.select(c_l0, F4::splat(1.0));
-    let c = (safe - powf(safe, F4::splat(0.6)) * (0.0065 * beta_deg)).max(zero);
+    let safe = positive.select(c_l0, V::splat(1.0));
+    let c = (safe - safe.powf(V::splat(0.6)) * (0.0065 * beta_deg)).max(zero);
     positive.select(c, zero)
 }
 
 /// Savitsky's dynamic lift term on b² with its physical limits
 /// ([`crate::hydro::planing::dynamic_lift_coefficient`]) at trim `trim_deg` and λ `lambda`.
 #[inline(always)]
-fn dynamic_lift_coefficient(trim_deg: F4, lambda: F4) -> F4 {
-    let zero = F4::splat(0.0);
+fn dynamic_lift_coefficient<V: Vector>(trim_deg: V, lambda: V) -> V {
+    let zero = V::splat(0.0);
     let on = lambda.gt(zero) & trim_deg.gt(zero);
-    let trim = on.select(trim_deg, F4::splat(1.0));
-    let lam = on.select(lambda, F4::splat(1.0));
-    let k = powf(trim, F4::splat(1.1)) * 0.0120;
+    let trim = on.select(trim_deg, V::splat(1.0));
+    let lam = on.select(lambda, V::splat(1.0));
+    let k = trim.powf(V::splat(1.1)) * 0.0120;
     let lambda1 = validity::LAMBDA_MIN;
-    let long = lam.ge(F4::splat(lambda1));
+    let long = lam.ge(V::splat(lambda1));
     let sqrt_lam = lam.sqrt();
     // λ ≥ λ₁: Savitsky's per unit area; below, the bridge into the 2-D plate.
     let c1 = k / lambda1.sqrt();
@@ -313,7 +307,7 @@ fn dynamic_lift_coefficient(trim_deg: F4, lambda: F4) -> F4 {
     let per_area = if (on & !long).any() {
         let gap = (c2 - c1).max(c1 * 1e-9);
         let m = c1 / (gap * 2.0);
-        let bridge = c1 + gap * (1.0 - powf(lam / lambda1, m));
+        let bridge = c1 + gap * minus(1.0, (lam / lambda1).powf(m));
         long.select(per_long, bridge)
     } else {
         per_long
@@ -324,11 +318,11 @@ fn dynamic_lift_coefficient(trim_deg: F4, lambda: F4) -> F4 {
     // the scalar's result either way.
     let tau_rad = trim * (std::f64::consts::PI / 180.0);
     let uncapped = long.select(k * sqrt_lam, lam * per_area);
-    let below_bound = per_area.le(1.0 - tau_rad * tau_rad * 0.5);
+    let below_bound = per_area.le(minus(1.0, tau_rad * tau_rad * 0.5));
     let c = if below_bound.all() {
         uncapped
     } else {
-        let (_, cap) = sin_cos(tau_rad);
+        let (_, cap) = tau_rad.sin_cos();
         (below_bound | per_area.le(cap)).select(uncapped, lam * cap)
     };
     on.select(c, zero)
@@ -338,39 +332,49 @@ fn dynamic_lift_coefficient(trim_deg: F4, lambda: F4) -> F4 {
 /// axes about the CG, zero on lanes with no wetted planing surface. `speed` is the forward
 /// speed over the water, `vh` the upward one, m/s.
 #[inline(always)]
-fn planing_forebody(k: &WaterConstants, s: &[F4; STATE_DIM], speed: F4, vh: F4, st: F4, ct: F4) -> (Force4, Force4) {
+fn planing_forebody<V: Vector>(
+    k: &WaterConstants,
+    s: &[V; STATE_DIM],
+    speed: V,
+    vh: V,
+    st: V,
+    ct: V,
+) -> (LaneForce<V>, LaneForce<V>) {
     use std::f64::consts::PI;
-    let zero = F4::splat(0.0);
+    let zero = V::splat(0.0);
     let deg = 180.0 / PI;
     let (step_x, step_z) = k.step;
     let draft = -((s[H] + st * step_x) - ct * step_z);
     let min_trim = validity::TRIM_MIN_DEG * (PI / 180.0);
-    let tau = (s[THETA] + k.bottom_angle).max(F4::splat(min_trim));
+    let tau = (s[THETA] + k.bottom_angle).max(V::splat(min_trim));
     // sin and cos of the trim θ + bottom angle by the angle sum from the pitch's (an ulp from
     // the scalar's own sine of the sum), Savitsky's least trim's where the trim is held there.
     let (sb, cb) = k.bottom_sin_cos;
-    let held = tau.eq(F4::splat(min_trim));
-    let sin_trim = held.select(F4::splat(k.min_trim_sin_cos.0), st * cb + ct * sb);
-    let cos_trim = held.select(F4::splat(k.min_trim_sin_cos.1), ct * cb - st * sb);
+    let held = tau.eq(V::splat(min_trim));
+    let sin_trim = held.select(V::splat(k.min_trim_sin_cos.0), st * cb + ct * sb);
+    let cos_trim = held.select(V::splat(k.min_trim_sin_cos.1), ct * cb - st * sb);
     // wetted_lengths_at (τ ≥ the validity minimum > 0 here, so only the draft can give none).
     let xs = (cos_trim * (k.beam * k.tan_deadrise)) / (sin_trim * PI);
     let drafted = draft.gt(zero);
     let lk = drafted.select(draft / sin_trim, zero);
     let lc = drafted.select((lk - xs).max(zero), zero);
-    let lk = lk.min(F4::splat(k.forebody_length));
+    let lk = lk.min(V::splat(k.forebody_length));
     let lc = lc.min(lk);
     // wetted_beam_at: the beam with the chines wet, the spray root's width with them dry.
     let beam = lk
         .le(zero)
-        .select(zero, xs.gt(lk).select(lk * k.beam / xs, F4::splat(k.beam)));
+        .select(zero, xs.gt(lk).select(lk * k.beam / xs, V::splat(k.beam)));
     let surface = lk.gt(zero) & beam.gt(zero);
-    let beam = surface.select(beam, F4::splat(1.0));
+    let beam = surface.select(beam, V::splat(1.0));
     let lambda = (lk + lc) / (beam * 2.0);
     let x_mid = lk * (0.5 * cb) + step_x;
     let v_up = vh + s[Q] * x_mid * ct;
-    let heave_angle_deg = atan2(-v_up, speed.max(F4::splat(1.0))) * deg;
+    let heave_angle_deg = (-v_up).atan2(speed.max(V::splat(1.0))) * deg;
     let trim_deg = tau * deg;
-    let shuford_share = 1.0 - smoothstep(trim_deg, SHUFORD_TRIM_DEG - 1.0, SHUFORD_TRIM_DEG + 1.0);
+    let shuford_share = minus(
+        1.0,
+        smoothstep(trim_deg, SHUFORD_TRIM_DEG - 1.0, SHUFORD_TRIM_DEG + 1.0),
+    );
 
     // savitsky_blended on the wetted beam.
     let b = beam;
@@ -379,7 +383,7 @@ fn planing_forebody(k: &WaterConstants, s: &[F4; STATE_DIM], speed: F4, vh: F4, 
     let tau_s = trim_deg.clamp(validity::TRIM_MIN_DEG, validity::TRIM_MAX_DEG);
     let lam_s = lambda.clamp(0.0, validity::LAMBDA_MAX);
     let surface = surface & lam_s.gt(zero);
-    let tau11 = powf(tau_s, F4::splat(1.1));
+    let tau11 = tau_s.powf(V::splat(1.1));
     let tau_dyn = (tau_s + heave_angle_deg).clamp(0.0, validity::TRIM_MAX_DEG);
     let q_b2 = v * (0.5 * k.rho) * v * b * b;
     let c_dyn = dynamic_lift_coefficient(tau_dyn, lam_s);
@@ -391,13 +395,13 @@ fn planing_forebody(k: &WaterConstants, s: &[F4; STATE_DIM], speed: F4, vh: F4, 
     let lift_dynamic = q_b2 * c_dyn * reduction;
     let savitsky_buoyant = b * b * b * (0.5 * k.rho * k.g) * tau11 * 0.0055 * lambda25 * reduction;
     // Shuford's prism at low trim, on the wetted lengths held to λ ≤ LAMBDA_MAX.
-    let lam_c = lambda.min(F4::splat(validity::LAMBDA_MAX)) / lambda;
+    let lam_c = lambda.min(V::splat(validity::LAMBDA_MAX)) / lambda;
     let (lk_c, lc_c) = (lk * lam_c, lc * lam_c);
     let tan_trim = sin_trim / cos_trim;
     let vol = b * 0.5 * lc_c * lc_c * tan_trim + b * b * k.tan_deadrise * (lk_c + lc_c * 2.0) / 12.0;
     let shuford = vol * (k.rho * k.g) * cos_trim;
     let lift_buoyant = shuford_share.gt(zero).select(
-        (1.0 - shuford_share) * savitsky_buoyant + shuford_share * shuford,
+        minus(1.0, shuford_share) * savitsky_buoyant + shuford_share * shuford,
         savitsky_buoyant,
     );
     let lift = lift_dynamic + lift_buoyant;
@@ -407,13 +411,13 @@ fn planing_forebody(k: &WaterConstants, s: &[F4; STATE_DIM], speed: F4, vh: F4, 
     );
     // sin and cos of Savitsky's trim: the forebody's own where it is inside his box (the same
     // angle, an ulp apart through the degrees), the box's top where it is clamped.
-    let unclamped = trim_deg.le(F4::splat(validity::TRIM_MAX_DEG));
+    let unclamped = trim_deg.le(V::splat(validity::TRIM_MAX_DEG));
     let (sin_tau, cos_tau) = (
-        unclamped.select(sin_trim, F4::splat(k.max_trim_sin_cos.0)),
-        unclamped.select(cos_trim, F4::splat(k.max_trim_sin_cos.1)),
+        unclamped.select(sin_trim, V::splat(k.max_trim_sin_cos.0)),
+        unclamped.select(cos_trim, V::splat(k.max_trim_sin_cos.1)),
     );
     let c_ld_beta = deadrise_lift(c_dyn, k.beta_deg);
-    let vm = v * (1.0 - c_ld_beta / (lam_s * cos_tau)).max(zero).sqrt();
+    let vm = v * minus(1.0, c_ld_beta / (lam_s * cos_tau)).max(zero).sqrt();
     let re = vm * lam_s * b / k.nu;
     let cf = schoenherr(re, surface) + k.roughness;
     let d_f = vm * (0.5 * k.rho) * vm * lam_s * b * b * cf / k.cos_beta;
@@ -421,9 +425,9 @@ fn planing_forebody(k: &WaterConstants, s: &[F4; STATE_DIM], speed: F4, vh: F4, 
     let friction_drag = d_f / cos_tau;
 
     let x_cp = cp_from_step * cb + step_x;
-    let z_cp = step_z - cp_from_step * sb;
-    let pressure = Force4::from_earth(-pressure_drag, lift, x_cp, z_cp, st, ct);
-    let friction = Force4::from_earth(-friction_drag, zero, x_cp, z_cp, st, ct);
+    let z_cp = minus(step_z, cp_from_step * sb);
+    let pressure = LaneForce::from_earth(-pressure_drag, lift, x_cp, z_cp, st, ct);
+    let friction = LaneForce::from_earth(-friction_drag, zero, x_cp, z_cp, st, ct);
     (pressure.only(surface), friction.only(surface))
 }
 
@@ -431,11 +435,11 @@ fn planing_forebody(k: &WaterConstants, s: &[F4; STATE_DIM], speed: F4, vh: F4, 
 /// above the calm water: buoyancy + planing + friction + damping (the scalar
 /// `HydroForces::total`), zero on lanes clear of the water.
 #[inline(always)]
-pub fn forces(k: &WaterConstants, s: &[F4; STATE_DIM], st: F4, ct: F4, low: F4) -> Force4 {
-    let zero = F4::splat(0.0);
+pub fn forces<V: Vector>(k: &WaterConstants, s: &[V; STATE_DIM], st: V, ct: V, low: V) -> LaneForce<V> {
+    let zero = V::splat(0.0);
     let wet = low.lt(zero);
     if !wet.any() {
-        return Force4::ZERO;
+        return LaneForce::zero();
     }
     let vx = s[U] * ct + s[W] * st;
     let vh = s[U] * st - s[W] * ct;
@@ -450,7 +454,7 @@ pub fn forces(k: &WaterConstants, s: &[F4; STATE_DIM], st: F4, ct: F4, low: F4) 
     let wp_xx = fore.waterplane_xx + aft.waterplane_xx;
     let f_up = -((wp_area * vh + wp_x * s[Q] * ct) * k.damping);
     let m_damp = -((wp_x * vh * ct + wp_xx * s[Q] * ct * ct) * k.damping);
-    let damping = Force4 {
+    let damping = LaneForce {
         fx: f_up * st,
         fz: -f_up * ct,
         m: m_damp,
@@ -459,7 +463,7 @@ pub fn forces(k: &WaterConstants, s: &[F4; STATE_DIM], st: F4, ct: F4, low: F4) 
     let rho_g = k.rho * k.g;
     let w = smoothstep(cv, PLANING_CV_BLEND.0, PLANING_CV_BLEND.1)
         * smoothstep(trim_deg, PLANING_TRIM_BLEND_DEG.0, PLANING_TRIM_BLEND_DEG.1);
-    let displacement_share = 1.0 - w;
+    let displacement_share = minus(1.0, w);
     // The forebody's buoyancy and friction count by the displacement share; with every lane
     // fully planing they add exact zeros, so they are skipped.
     let mut buoyancy = aft.buoyancy(rho_g, st, ct);
@@ -469,22 +473,22 @@ pub fn forces(k: &WaterConstants, s: &[F4; STATE_DIM], st: F4, ct: F4, low: F4) 
         friction = friction.plus(skin_friction(k, &fore, s[U], wet).scaled(displacement_share));
     }
     if let Some(rr) = &k.craft.residuary {
-        let blending = wet & w.lt(F4::splat(1.0));
+        let blending = wet & w.lt(V::splat(1.0));
         if blending.any() {
-            let r = F4(std::array::from_fn(|l| {
+            let r = V::from_fn(|l| {
                 if blending.lane(l) {
-                    rr.force(vx.0[l].abs(), displaced.0[l], k.rho, k.g)
+                    rr.force(vx.lane(l).abs(), displaced.lane(l), k.rho, k.g)
                 } else {
                     0.0
                 }
-            })) * displacement_share;
+            }) * displacement_share;
             let fx = -(r * s[U].signum());
             // The depth of the whole immersion's centroid (the scalar `wp.centroid()`).
             let cz = displaced
                 .gt(zero)
                 .select((fore.volume_z + aft.volume_z) / displaced, zero);
             friction = friction.plus(
-                Force4 {
+                LaneForce {
                     fx,
                     fz: zero,
                     m: cz * fx,
@@ -494,7 +498,7 @@ pub fn forces(k: &WaterConstants, s: &[F4; STATE_DIM], st: F4, ct: F4, low: F4) 
         }
     }
     let planes = wet & w.gt(zero);
-    let mut planing = Force4::ZERO;
+    let mut planing = LaneForce::zero();
     if planes.any() {
         let (p, f) = planing_forebody(k, s, vx, vh, st, ct);
         planing = p.scaled(w).only(planes);

@@ -264,6 +264,11 @@ impl TaskBatch {
         self.engine.set_kernel(enabled);
     }
 
+    /// The precision of the kernel's derivative: see [`BatchEngine::set_precision`].
+    pub fn set_precision(&mut self, precision: crate::kernel::Precision) {
+        self.engine.set_precision(precision);
+    }
+
     /// The model.
     pub fn model(&self) -> &Model {
         self.engine.model()

@@ -24,11 +24,10 @@ pub fn clearance(model: &Model, s: &StateVector) -> f64 {
 }
 
 /// The lanes of the first four `states` and `controls`.
-pub fn block(states: &[StateVector], controls: &[Controls]) -> LaneBlock {
-    LaneBlock::gather(
-        std::array::from_fn(|l| &states[l]),
-        std::array::from_fn(|l| (controls[l].throttle, controls[l].elevator)),
-    )
+pub fn block(states: &[StateVector], controls: &[Controls]) -> LaneBlock<F4> {
+    let states: [&StateVector; 4] = std::array::from_fn(|l| &states[l]);
+    let controls: [(f64, f64); 4] = std::array::from_fn(|l| (controls[l].throttle, controls[l].elevator));
+    LaneBlock::gather(&states, &controls)
 }
 
 /// Lane `l` of the kernel's result `y`.
