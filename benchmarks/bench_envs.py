@@ -8,7 +8,9 @@ the same seeds, so all of them fly exactly the same episodes and only the steppi
 
 - ``WiseVectorEnv`` (one binding call per step for the whole batch), 1 and 2 threads, with the
   SIMD kernel (the default: calm craft of the file four at a time, in flight and on the water) and with
-  every craft on the scalar reference path (``TaskBatch.set_kernel(False)``), side by side;
+  every craft on the scalar reference path (``TaskBatch.set_kernel(False)``), side by side, and
+  with the kernel's derivative in single precision (``precision="f32"``: eight craft a call, the
+  state and the integration in f64);
 - the pure-Rust task batch on the same actions (``cargo run --release --example task_replay``,
   no Python in the loop), 1 and 2 threads: stepping only, and writing each step's outputs into
   flat buffers in the step's pass (``--outputs``), the work ``WiseVectorEnv.step`` asks of the
@@ -215,6 +217,9 @@ def main() -> int:
             recorded[task].tofile(Path(tmp) / f"{task}.f32")
         envs = {(t, k): WiseVectorEnv(num_envs=n, task=t, num_threads=k) for t in tasks for k in (1, 2)}
         scalar_envs = {key: WiseVectorEnv(num_envs=n, task=key[0], num_threads=key[1]) for key in envs}
+        f32_envs = {
+            key: WiseVectorEnv(num_envs=n, task=key[0], num_threads=key[1], precision="f32") for key in envs
+        }
         for env in scalar_envs.values():
             env._batch.set_kernel(False)
         kernel_isa = next(iter(envs.values()))._batch.kernel
@@ -225,6 +230,8 @@ def main() -> int:
                 times.setdefault((task, "python", threads), []).append(time_env(env, recorded[task]))
                 scalar = time_env(scalar_envs[(task, threads)], recorded[task])
                 times.setdefault((task, "scalar", threads), []).append(scalar)
+                single_precision = time_env(f32_envs[(task, threads)], recorded[task])
+                times.setdefault((task, "f32", threads), []).append(single_precision)
                 rust = time_rust(args.binary, task, path, n, threads, outputs=False)
                 times.setdefault((task, "rust", threads), []).append(rust)
                 rust = time_rust(args.binary, task, path, n, threads, outputs=True)
@@ -242,12 +249,16 @@ def main() -> int:
     lines = [
         f"Episode mix (the PID from reset to each episode's end), N = {n}, env-steps per second, "
         f"medians of {repeats} repeats; SIMD kernel on {kernel_isa}, and the scalar path "
-        "(`set_kernel(False)`) in the same run:",
+        '(`set_kernel(False)`) and the kernel in single precision (`precision="f32"`) in the same run:',
         "",
         "| task | threads | WiseVectorEnv | WiseVectorEnv, scalar path | kernel / scalar | pure Rust, "
         "step only | pure Rust, outputs written | WiseVectorEnv / Rust (outputs written) "
-        "| 2 threads / 1 (Python) " + "".join(f"| WiseVectorEnv / {k} " for k in pole_rates) + "|",
-        "|---|---|---|---|---|---|---|---|---|" + "---|" * len(pole_rates),
+        "| 2 threads / 1 (Python) "
+        + "".join(f"| WiseVectorEnv / {k} " for k in pole_rates)
+        + "| WiseVectorEnv, f32 | f32 / f64 "
+        + "".join(f"| f32 / {k} " for k in pole_rates)
+        + "|",
+        "|---|---|---|---|---|---|---|---|---|---|---|" + "---|" * (2 * len(pole_rates)),
     ]
     for task in tasks:
         results["tasks"][task] = {"steps": len(recorded[task])}
@@ -259,9 +270,13 @@ def main() -> int:
             cells = [TASK_IDS[task], str(threads), f"{py:,.0f}", f"{sc:,.0f}", f"{py / sc:.2f}"]
             cells += [f"{rs:,.0f}", f"{ro:,.0f}", f"{py / ro:.3f}", scaling]
             cells += [f"{py / r:.2f}" if threads == 2 else "" for r in pole_rates.values()]
+            f32 = rate(task, "f32", threads)
+            cells += [f"{f32:,.0f}", f"{f32 / py:.2f}"]
+            cells += [f"{f32 / r:.2f}" if threads == 2 else "" for r in pole_rates.values()]
             lines.append("| " + " | ".join(cells) + " |")
             results["tasks"][task][f"threads_{threads}"] = {
                 "python": py,
+                "python_f32": f32,
                 "python_scalar": sc,
                 "rust": rs,
                 "rust_outputs": ro,

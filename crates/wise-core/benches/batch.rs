@@ -8,8 +8,11 @@
 //!   N = 4096; each both through the SIMD kernel (`planing/kernel`, `flight/kernel`, the
 //!   default) and through the scalar path alone (`…/scalar`, `BatchEngine::set_kernel(false)`),
 //!   side by side in one run;
+//!   The kernel rows are also run with the derivative in single precision (`…/kernel-f32`,
+//!   `BatchEngine::set_precision(Precision::F32)`);
 //! - `kernel_call`: one kernel call (4 craft, one control step) on each instruction set against
-//!   the scalar path's 4 control steps of the same craft, planing and in flight.
+//!   the scalar path's 4 control steps of the same craft, planing and in flight; and
+//!   `kernel_call_f32`: one single-precision call (8 craft), per craft-step in the same units.
 //!
 //! `cargo bench -p wise-core --bench batch` (or `python benchmarks/bench_simulator.py`,
 //! which runs it beside the Python measurements and reads its medians).
@@ -20,7 +23,7 @@ use std::sync::Arc;
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use wise_core::batch::{BatchConfig, BatchEngine};
 use wise_core::integrator::rk4_step;
-use wise_core::kernel::{FlightKernel, Isa, LaneBlock, LANES};
+use wise_core::kernel::{FlightKernel, Isa, LaneBlock, Precision, F4, F8, LANES, LANES32};
 use wise_core::scenario::{run_takeoff, TakeoffSpec, DEFAULT_SUBSTEPS};
 use wise_core::state::{Controls, ELEVATOR, STATE_DIM, THROTTLE};
 use wise_core::{Craft, Environment, HydroMethod, Model};
@@ -75,11 +78,13 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("regime");
     group.sample_size(10);
     let n = 4096;
-    for (name, t, kernel) in [
-        ("planing/kernel", 18.0, true),
-        ("planing/scalar", 18.0, false),
-        ("flight/kernel", 30.0, true),
-        ("flight/scalar", 30.0, false),
+    for (name, t, kernel, precision) in [
+        ("planing/kernel", 18.0, true, Precision::F64),
+        ("planing/kernel-f32", 18.0, true, Precision::F32),
+        ("planing/scalar", 18.0, false, Precision::F64),
+        ("flight/kernel", 30.0, true, Precision::F64),
+        ("flight/kernel-f32", 30.0, true, Precision::F32),
+        ("flight/scalar", 30.0, false, Precision::F64),
     ] {
         let s = run.state_at(t).expect("inside the run");
         let flat: Vec<f64> = (0..n).flat_map(|_| s.iter().copied()).collect();
@@ -88,6 +93,7 @@ fn bench(c: &mut Criterion) {
         for threads in [1usize, 2] {
             let mut engine = engine(&model, n, threads);
             engine.set_kernel(kernel);
+            engine.set_precision(precision);
             let reset = |e: &mut BatchEngine| e.reset_to(&flat, None).expect("reset");
             group.throughput(Throughput::Elements((n * BLOCK_STEPS) as u64));
             group.bench_function(BenchmarkId::new(format!("{name}/threads={threads}"), n), |b| {
@@ -104,7 +110,7 @@ fn bench(c: &mut Criterion) {
     for (regime, t) in [("planing", 18.0), ("flight", 30.0)] {
         let s = run.state_at(t).expect("inside the run");
         let u = Controls::new(s[THROTTLE], s[ELEVATOR]);
-        let lanes = LaneBlock::gather([&s; LANES], [(u.throttle, u.elevator); LANES]);
+        let lanes = LaneBlock::<F4>::gather(&[&s; LANES], &[(u.throttle, u.elevator); LANES]);
         for isa in [Isa::Avx2Fma, Isa::Baseline] {
             let Some(kernel) = FlightKernel::with_isa(&model, isa) else {
                 continue;
@@ -124,6 +130,22 @@ fn bench(c: &mut Criterion) {
                 out
             })
         });
+    }
+    group.finish();
+
+    let mut group = c.benchmark_group("kernel_call_f32");
+    group.throughput(Throughput::Elements(LANES32 as u64));
+    for (regime, t) in [("planing", 18.0), ("flight", 30.0)] {
+        let s = run.state_at(t).expect("inside the run");
+        let lanes = LaneBlock::<F8>::gather(&[&s; LANES32], &[(s[THROTTLE], s[ELEVATOR]); LANES32]);
+        for isa in [Isa::Avx2Fma, Isa::Baseline] {
+            let Some(kernel) = FlightKernel::with_isa(&model, isa) else {
+                continue;
+            };
+            group.bench_function(format!("{regime}/kernel/{}", isa.name()), |b| {
+                b.iter(|| kernel.step32(std::hint::black_box(&lanes), dt, sub))
+            });
+        }
     }
     group.finish();
 }

@@ -4,7 +4,7 @@
 //! ```text
 //! cargo run --release -p wise-core --example task_replay -- --task takeoff_v1 --num-envs 4096 \
 //!     --actions FILE [--craft wise18] [--threads 2] [--seed 0] [--repeats 3] [--serial-below N] \
-//!     [--outputs]
+//!     [--outputs] [--precision f64|f32]
 //! ```
 //!
 //! `FILE` holds the actions as raw little-endian f32, T × N × 2 (step-major, then craft, then
@@ -18,10 +18,12 @@
 //! each step's outputs (observations, rewards, flags, reward terms, episode summaries, states)
 //! into flat buffers in the step's own pass (`TaskBatch::step_into`), as the Python binding
 //! does into its arrays: the same work as `WiseVectorEnv.step` less the Python layer.
+//! `--precision` sets the SIMD kernel's (`wise_core::kernel::Precision`; default f64).
 
 use std::time::Instant;
 
 use wise_core::batch::BatchConfig;
+use wise_core::kernel::Precision;
 use wise_core::task::rows::OutputBuffers;
 use wise_core::task::{AutoReset, TaskBatch, TaskConfig};
 use wise_core::{Craft, Environment, HydroMethod, Model};
@@ -43,6 +45,7 @@ struct Args {
     actions: String,
     serial_below: Option<usize>,
     outputs: bool,
+    precision: Precision,
 }
 
 fn parse() -> Result<Args, String> {
@@ -56,6 +59,7 @@ fn parse() -> Result<Args, String> {
         actions: String::new(),
         serial_below: None,
         outputs: false,
+        precision: Precision::default(),
     };
     let mut it = std::env::args().skip(1);
     while let Some(flag) = it.next() {
@@ -70,6 +74,7 @@ fn parse() -> Result<Args, String> {
             "--actions" => a.actions = value()?,
             "--serial-below" => a.serial_below = Some(value()?.parse().map_err(|e| format!("--serial-below: {e}"))?),
             "--outputs" => a.outputs = true,
+            "--precision" => a.precision = Precision::parse(&value()?).map_err(|e| e.to_string())?,
             other => return Err(format!("unknown argument {other}")),
         }
     }
@@ -108,6 +113,7 @@ fn run() -> Result<(), String> {
         ..BatchConfig::default()
     };
     let mut batch = TaskBatch::new(model, cfg, config, AutoReset::NextStep).map_err(|e| e.to_string())?;
+    batch.set_precision(args.precision);
     if let Some(n) = args.serial_below {
         batch.set_serial_below(n);
     }
@@ -128,13 +134,14 @@ fn run() -> Result<(), String> {
     let env_steps = (steps.len() * args.num_envs) as f64;
     println!(
         "{{\"task\": \"{}\", \"num_envs\": {}, \"threads\": {}, \"steps\": {}, \"median_s\": {median}, \
-         \"env_steps_per_s\": {}, \"outputs\": {}}}",
+         \"env_steps_per_s\": {}, \"outputs\": {}, \"precision\": \"{}\"}}",
         args.task,
         args.num_envs,
         args.threads,
         steps.len(),
         env_steps / median,
-        args.outputs
+        args.outputs,
+        args.precision.name()
     );
     Ok(())
 }
