@@ -7,9 +7,8 @@
 //!   (planing, the costliest regime) and at 30 s (flight in ground effect), commands held,
 //!   N = 4096; each both through the SIMD kernel (`planing/kernel`, `flight/kernel`, the
 //!   default) and through the scalar path alone (`…/scalar`, `BatchEngine::set_kernel(false)`),
-//!   side by side in one run;
-//!   The kernel rows are also run with the derivative in single precision (`…/kernel-f32`,
-//!   `BatchEngine::set_precision(Precision::F32)`);
+//!   side by side in one run, and through the kernel with the derivative in single precision
+//!   (`…/kernel-f32`, `BatchEngine::set_precision(Precision::F32)`);
 //! - `kernel_call`: one kernel call (4 craft, one control step) on each instruction set against
 //!   the scalar path's 4 control steps of the same craft, planing and in flight; and
 //!   `kernel_call_f32`: one single-precision call (8 craft), per craft-step in the same units.

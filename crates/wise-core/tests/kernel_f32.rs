@@ -4,8 +4,9 @@
 //! impact and porpoising of `scenario::violent_cases`, and flight in ground effect. Every craft of
 //! a batch flies the same motion, eleven of them (a full group of eight and a padded one of
 //! three), so that lanes in both kinds of group are checked. Then: f32 batches bit for bit the
-//! same across thread counts and batch sizes, and a hull without the kernel's water (the
-//! `hydrostatic` method) handing the lanes that reach the water to the scalar path.
+//! same across thread counts and batch sizes, the AVX2 + FMA and baseline instantiations giving
+//! the same bits, and a hull without the kernel's water (the `hydrostatic` method) handing the
+//! lanes that reach the water to the scalar path.
 
 mod common;
 
@@ -86,6 +87,8 @@ fn worst(
         w[1],
         w[2].to_degrees()
     );
+    // Had every lane gone to the scalar path the two would agree to the bit.
+    assert!(w[0] > 0.0 && w[1] > 0.0, "{name}: the f32 kernel flew the craft");
     w
 }
 
@@ -224,4 +227,41 @@ fn without_the_kernels_water_lanes_that_reach_it_go_to_the_scalar_path() {
         assert!(a.iter().all(|v| v.is_finite()));
         assert!((a[H] - b[H]).abs() < 1e-2, "f32 {a:?} against the scalar path {b:?}");
     }
+}
+
+#[test]
+fn both_instruction_sets_give_the_same_bits_in_f32() {
+    use wise_core::kernel::{FlightKernel, LaneBlock, F8, LANES32};
+    use wise_core::scenario::{run_takeoff, TakeoffSpec, DEFAULT_SUBSTEPS};
+    let model = common::model(HydroMethod::Planing);
+    let base = FlightKernel::with_isa(&model, Isa::Baseline).unwrap();
+    let Some(avx) = FlightKernel::with_isa(&model, Isa::Avx2Fma) else {
+        println!("no AVX2+FMA on this CPU: only the baseline ran");
+        return;
+    };
+    // Eight states of the paper's take-off a call, from the float at rest to the climb (every
+    // 0.1 s of the run): the water's lanes and the flight's, mixed as they come.
+    let run = run_takeoff(&model, &TakeoffSpec::paper(DEFAULT_SUBSTEPS));
+    let states: Vec<StateVector> = (0..400).filter_map(|k| run.state_at(0.1 * k as f64)).collect();
+    assert!(states.len() >= 250, "the run covers the lift-off at 22 s");
+    let (dt, sub) = (wise_core::batch::DEFAULT_DT, wise_core::batch::DEFAULT_SUBSTEPS);
+    let mut good_lanes = 0;
+    for group in states.chunks_exact(LANES32) {
+        let refs: Vec<&StateVector> = group.iter().collect();
+        let commands: Vec<(f64, f64)> = group.iter().map(|s| (s[THROTTLE], s[ELEVATOR])).collect();
+        let block = LaneBlock::<F8>::gather(&refs, &commands);
+        let (ya, ga) = avx.step32(&block, dt, sub);
+        let (yb, gb) = base.step32(&block, dt, sub);
+        assert_eq!(ga, gb);
+        good_lanes += ga.iter().filter(|g| **g).count();
+        for (a, b) in ya.iter().zip(&yb) {
+            for l in 0..LANES32 {
+                assert_eq!(a.0[l].to_bits(), b.0[l].to_bits(), "lane {l}");
+            }
+        }
+    }
+    assert!(
+        good_lanes > states.len() / 2,
+        "the kernel took most lanes: {good_lanes}"
+    );
 }
