@@ -613,10 +613,16 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
             ne = len(self._ep_keys)
             ended = np.empty((ne + 2, self.num_envs), bool)
             ended[:] = done
-            episode = np.where(done[:, None], out["episode"], 0.0)
+            # Few craft end in a step: zeros with the ended rows copied in cost a fraction of a
+            # select over every craft.
+            idx = np.flatnonzero(done)
+            episode = np.zeros((self.num_envs, ne))
+            episode[idx] = out["episode"][idx]
+            reason = np.zeros(self.num_envs, np.int64)
+            reason[idx] = out["reason"][idx]
             step_info["is_success"] = out["success"] & done
             step_info["_is_success"] = ended[ne]
-            step_info["reason"] = np.where(done, out["reason"], 0).astype(np.int64)
+            step_info["reason"] = reason
             step_info["_reason"] = ended[ne + 1]
             for k, key in enumerate(self._ep_keys):
                 step_info[key] = episode[:, k]
@@ -635,18 +641,24 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
                 infos[key] = value
                 infos["_" + key] = np.ones(self.num_envs, bool)
             elif keep.any():
-                infos[key] = np.where(keep, value, 0.0)
+                kept = value.copy()
+                kept[idx] = 0.0
+                infos[key] = kept
                 infos["_" + key] = keep & step_info["_" + key]
         final_obs = np.full(self.num_envs, None, dtype=object)
-        for i in np.flatnonzero(done):
+        for i in idx:
             final_obs[i] = out["final_obs"][i]
         final_info = {}
         for key, value in step_info.items():
             if key.startswith("_") or key == "potential":
                 continue
-            final_info[key] = np.where(done, value, np.zeros_like(value))
+            ended_only = np.zeros_like(value)
+            ended_only[idx] = value[idx]
+            final_info[key] = ended_only
             final_info["_" + key] = done.copy()
-        final_info["potential"] = np.where(done, out["final_potential"], 0.0)
+        final_potential = np.zeros(self.num_envs)
+        final_potential[idx] = out["final_potential"][idx]
+        final_info["potential"] = final_potential
         final_info["_potential"] = done.copy()
         infos["final_obs"] = final_obs
         infos["_final_obs"] = done.copy()
