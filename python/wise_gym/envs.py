@@ -179,6 +179,14 @@ def _overrides(sea: Any, sea_state: Any, wind: Any, randomize: Any, precision: A
     return {k: v for k, v in given.items() if v is not None}
 
 
+def _rows_only(values: np.ndarray, rows: np.ndarray, dtype: Any = None) -> np.ndarray:
+    """Zeros shaped as ``values`` (of ``dtype``, else its own) holding its rows ``rows``: a step's
+    columns for the few craft that ended, at a fraction of a select over every craft."""
+    out = np.zeros(values.shape, values.dtype if dtype is None else dtype)
+    out[rows] = values[rows]
+    return out
+
+
 def _draw_info(batch: TaskBatch, reset: np.ndarray) -> dict[str, np.ndarray]:
     """What each reset drew, with Gymnasium's ``_key`` masks: for a task with weather
     ``sea_hs_m`` (H_s of the craft's sea realisation, m) and ``wind_w20_ms`` (its mean wind at
@@ -613,16 +621,11 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
             ne = len(self._ep_keys)
             ended = np.empty((ne + 2, self.num_envs), bool)
             ended[:] = done
-            # Few craft end in a step: zeros with the ended rows copied in cost a fraction of a
-            # select over every craft.
             idx = np.flatnonzero(done)
-            episode = np.zeros((self.num_envs, ne))
-            episode[idx] = out["episode"][idx]
-            reason = np.zeros(self.num_envs, np.int64)
-            reason[idx] = out["reason"][idx]
+            episode = _rows_only(out["episode"], idx)
             step_info["is_success"] = out["success"] & done
             step_info["_is_success"] = ended[ne]
-            step_info["reason"] = reason
+            step_info["reason"] = _rows_only(out["reason"], idx, np.int64)
             step_info["_reason"] = ended[ne + 1]
             for k, key in enumerate(self._ep_keys):
                 step_info[key] = episode[:, k]
@@ -652,13 +655,9 @@ class WiseVectorEnv(_OnTaskBatch, gym.vector.VectorEnv):
         for key, value in step_info.items():
             if key.startswith("_") or key == "potential":
                 continue
-            ended_only = np.zeros_like(value)
-            ended_only[idx] = value[idx]
-            final_info[key] = ended_only
+            final_info[key] = _rows_only(value, idx)
             final_info["_" + key] = done.copy()
-        final_potential = np.zeros(self.num_envs)
-        final_potential[idx] = out["final_potential"][idx]
-        final_info["potential"] = final_potential
+        final_info["potential"] = _rows_only(out["final_potential"], idx)
         final_info["_potential"] = done.copy()
         infos["final_obs"] = final_obs
         infos["_final_obs"] = done.copy()
