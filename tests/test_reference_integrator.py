@@ -1,4 +1,5 @@
-"""The engine's RK4 against an independent adaptive integrator of its own right-hand side.
+"""The engine's control step (RK4, the actuators on their exact paths, the flight step once the hull
+is clear) against an independent adaptive integrator of its own right-hand side.
 
 ``Simulator.derivatives`` is integrated by SciPy's DOP853 (rtol = atol = 1e-10) over the scripted
 take-off, restarted at each 0.05 s control step with that step's commands held, as the README's
@@ -60,8 +61,12 @@ def planing_reference(takeoff_run, make_sim) -> np.ndarray:
     return reference(make_sim(hydro="planing"), run["states"][0], run["commands"])
 
 
-def errors_at_control_steps(run: dict, ref: np.ndarray, substeps: int = 2) -> np.ndarray:
-    states = run["states"][::substeps][: ref.shape[0]]
+def errors_at_control_steps(run: dict, ref: np.ndarray) -> np.ndarray:
+    # The history has a row per RK4 step: `substeps` per control step on the water, fewer in
+    # flight (the flight step); the control instants are the rows at multiples of 0.05 s.
+    t = run["t"]
+    at_instant = np.abs(t - CONTROL_DT * np.rint(t / CONTROL_DT)) < 1e-9
+    states = run["states"][at_instant][: ref.shape[0]]
     assert states.shape == ref.shape
     return np.abs(states - ref)
 
@@ -107,7 +112,7 @@ def test_rk4_converges_to_the_reference_as_the_step_shrinks(takeoff_run, planing
     err = {}
     for substeps in (1, 2, 4, 8):
         run = takeoff_run("planing", substeps)
-        err[substeps] = errors_at_control_steps(run, planing_reference, substeps)[:, X].max()
+        err[substeps] = errors_at_control_steps(run, planing_reference)[:, X].max()
     # Measured over the take-off: 4.4e-4 m (dt = 0.05 s), 2.0e-5 m (0.025 s), 1.6e-5 m (0.0125 s),
     # 3.7e-6 m (0.00625 s). The hull's hydrostatic tables are interpolated bilinearly (2 cm by 0.5 deg
     # nodes, hydro/hydrostatics.rs) and the pre-planing residuary resistance linearly in F_nabla

@@ -91,11 +91,19 @@ def test_takeoff_history_has_the_documented_layout(takeoff_run, make_sim, hydro:
     assert SUMMARY_KEYS <= run.keys()
     t, states, commands = run["t"], run["states"], run["commands"]
     assert run["hydro"] == hydro and run["dt_s"] == 0.025
-    # 600 control steps of 0.05 s over 30 s, two physics substeps each, plus the start.
+    # 600 control steps of 0.05 s over 30 s, a row per RK4 step plus the start: two of 0.025 s per
+    # control step on the water, one of 0.05 s (the flight step) once the hull is clear of it.
     assert commands.shape == (600, 2) and commands.dtype == np.float64
-    assert states.shape == (2 * 600 + 1, 8) and states.dtype == np.float64
-    assert t.shape == (2 * 600 + 1,) and t[0] == 0.0
-    assert_allclose(t, 0.025 * np.arange(t.size), rtol=0, atol=1e-9)
+    assert states.dtype == np.float64 and states.shape == (t.size, 8)
+    assert 600 + 1 < t.size < 2 * 600 + 1 and t[0] == 0.0
+    gaps = np.diff(t)
+    assert np.all(np.isclose(gaps, 0.025, rtol=0, atol=1e-9) | np.isclose(gaps, 0.05, rtol=0, atol=1e-9))
+    instants = np.rint(t / 0.05)
+    on_instant = np.abs(t - 0.05 * instants) < 1e-9
+    assert_array_equal(instants[on_instant], np.arange(601))  # every control instant, once
+    # Flight steps after the water run only: none starts before lift-off (CG at 1 m).
+    flight_step_starts = t[:-1][np.isclose(gaps, 0.05, rtol=0, atol=1e-9)]
+    assert flight_step_starts.size > 0 and flight_step_starts.min() >= run["liftoff_time_s"] - 0.05
     # The scripted program (the core's TAKEOFF_SCHEDULE): full throttle, the initial elevator until
     # the rotation, a monotone ramp, the rotated elevator after it.
     sched = TAKEOFF_SCHEDULE
@@ -153,10 +161,11 @@ def test_simulator_fed_the_takeoff_commands_reproduces_it_bitwise(takeoff_run, m
                 got[k] = sim.step(commands[k : k + 1].copy())[0]
         finally:
             sim.set_kernel(True)
+        expected = states[at_control_instants(run)][1:]
         if kernel:
-            assert_allclose(got, states[2::2], rtol=1e-9, atol=1e-9)
+            assert_allclose(got, expected, rtol=1e-9, atol=1e-9)
         else:
-            assert_array_equal(got, states[2::2])
+            assert_array_equal(got, expected)
         assert not sim.faulted[0]
 
 
@@ -167,7 +176,11 @@ def test_one_substep_simulator_reproduces_every_physics_step(takeoff_run, make_s
     sim = make_sim(num_craft=1, hydro=hydro, dt=0.025, substeps=1)
     assert sim.control_dt == 0.025
     # Each 0.05 s command is held over two 0.025 s control steps: bitwise on the scalar path, within
-    # 1e-9 through the SIMD kernel.
+    # 1e-9 through the SIMD kernel, on the water (the take-off's rows 0.025 s apart, up to its first
+    # flight step; one substep has no longer flight step).
+    gaps = np.diff(run["t"])
+    on_water = int(np.argmax(gaps > 0.03)) if (gaps > 0.03).any() else len(gaps)
+    assert on_water > 400  # the water run
     for kernel in (False, True):
         sim.set_kernel(kernel)
         try:
@@ -176,9 +189,9 @@ def test_one_substep_simulator_reproduces_every_physics_step(takeoff_run, make_s
         finally:
             sim.set_kernel(True)
         if kernel:
-            assert_allclose(got, states, rtol=1e-9, atol=1e-9)
+            assert_allclose(got[: on_water + 1], states[: on_water + 1], rtol=1e-9, atol=1e-9)
         else:
-            assert_array_equal(got, states)
+            assert_array_equal(got[: on_water + 1], states[: on_water + 1])
 
 
 @pytest.mark.parametrize("hydro", HYDROS)
@@ -340,10 +353,23 @@ def test_masked_reset_draws_only_for_the_selected_craft(make_sim) -> None:
     assert_array_equal(sim.state[1], before[1])
 
 
+def at_control_instants(run: dict) -> np.ndarray:
+    """Which rows of a take-off history fall on a 0.05 s control instant (the history has a row per
+    RK4 step: two per control step on the water, one in the flight step)."""
+    t = run["t"]
+    return np.abs(t - 0.05 * np.rint(t / 0.05)) < 1e-9
+
+
 def test_derivatives_of_a_batch_equal_those_of_its_rows(takeoff_run, make_sim) -> None:
     run = takeoff_run("planing")
-    states = np.ascontiguousarray(run["states"][::4])  # 301 rows: the parallel path
-    controls = np.vstack([run["commands"][::2], run["commands"][-1:]])  # the command at each row
+    # Every other control instant (0.1 s apart, over 300 rows: the parallel path), with the command
+    # held from it (the last instant's: the last command).
+    t = run["t"]
+    k = np.rint(t / 0.05).astype(int)
+    rows = np.flatnonzero((np.abs(t - 0.05 * k) < 1e-9) & (k % 2 == 0))
+    states = np.ascontiguousarray(run["states"][rows])
+    controls = np.ascontiguousarray(run["commands"][np.minimum(k[rows], len(run["commands"]) - 1)])
+    assert states.shape[0] > 300
     sim = make_sim(hydro="planing")
     batch = sim.derivatives(states, controls)
     assert batch.shape == states.shape

@@ -278,7 +278,8 @@ class WiseEnv(_OnTaskBatch, gym.Env):
         craft: a craft preset (``"wise18"``) or a path to a craft ``.toml`` file.
         hydro: ``"planing"`` (default) or ``"hydrostatic"``.
         dt: physics step, s (default from the core: 0.025, the step study).
-        substeps: physics steps per control step (default 2: 20 Hz control).
+        substeps: physics steps per control step (default 2: 20 Hz control); while the hull is
+            clear of calm water, ceil(substeps / 2) steps of up to 2 dt (README, *The integration step*).
         num_threads: threads of the engine's pool (irrelevant for one craft; default 1).
         render_mode: ``None`` (default: nothing is drawn, no per-step cost), ``"rgb_array"``
             (``render()`` returns the side view as an (400, 600, 3) uint8 array) or ``"human"``

@@ -21,7 +21,7 @@ use std::sync::Arc;
 
 use criterion::{criterion_group, criterion_main, BatchSize, BenchmarkId, Criterion, Throughput};
 use wise_core::batch::{BatchConfig, BatchEngine};
-use wise_core::integrator::rk4_step;
+use wise_core::integrator::rk4_steps;
 use wise_core::kernel::{FlightKernel, Isa, LaneBlock, Precision, F4, F8, LANES, LANES32};
 use wise_core::scenario::{run_takeoff, TakeoffSpec, DEFAULT_SUBSTEPS};
 use wise_core::state::{Controls, ELEVATOR, STATE_DIM, THROTTLE};
@@ -122,9 +122,14 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let mut out = [s; LANES];
                 for y in &mut out {
-                    for _ in 0..sub {
-                        *y = rk4_step(|x| model.derivatives(x, &u), std::hint::black_box(y), dt);
-                    }
+                    *y = rk4_steps(
+                        |_, x| model.derivatives(x, &u),
+                        &model.craft.actuators,
+                        &u,
+                        std::hint::black_box(y),
+                        dt,
+                        sub,
+                    );
                 }
                 out
             })

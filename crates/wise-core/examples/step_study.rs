@@ -1,6 +1,8 @@
-//! Convergence study of the physics step over the whole scripted take-off: RK4 with
-//! 1 to 20 substeps per 20 Hz control step against adaptive Dormand–Prince 5(4) at
-//! rtol = atol = 1e-10 (restarted at each control step, with the same held commands).
+//! Convergence study of the physics step over the whole scripted take-off: the engine's control
+//! step (`wise_core::integrator::control`: RK4 with the actuators on their exact paths, and the
+//! flight step of up to two physics steps while the hull is clear of the water) with 1 to 20
+//! substeps per 20 Hz control step against adaptive Dormand–Prince 5(4) at rtol = atol = 1e-10
+//! (restarted at each control step, with the same held commands).
 //!
 //! ```text
 //! cargo run --release -p wise-core --example step_study
@@ -11,14 +13,21 @@
 //! commands held over 20 Hz control steps: a water impact (level flight at 35 m/s sinking
 //! at 3 m/s onto the water, throttle idle: the touchdown, the bounce and the run-out) and
 //! porpoising (planing at 22 m/s thrown nose-up at 20 deg/s, full throttle, the elevator
-//! nose-up). For them the table gives the largest error over the whole run, at every control
-//! instant, in x, h and pitch.
+//! nose-up). Then flight in ground effect on the same hull: trimmed at 40 m/s and 2 m, perturbed
+//! (0.05 m, 0.5°, 1°/s) with the trim commands held 30 s, and the elevator stepped 3° either way
+//! from trim and held 6 s (the stepped commands set the actuators moving, whose rate limits and
+//! 0.05 s servo lag are the craft's stiffest dynamics). For them the table gives the largest
+//! error over the whole run, at every control instant, in x, h and pitch, of the engine's step
+//! and, for comparison, of plain RK4 on all eight states without the flight step (the first
+//! release's step).
 
 use std::sync::Arc;
 
-use wise_core::integrator::{rk4_step, Dopri5, Dopri5Stats};
+use wise_core::hydro::hull::clearance;
+use wise_core::integrator::control::FLIGHT_START_CLEARANCE;
+use wise_core::integrator::{control_step, rk4_step, Dopri5, Dopri5Stats};
 use wise_core::scenario::{run_takeoff, violent_cases, Stepper, TakeoffSpec};
-use wise_core::state::{Controls, StateVector, H, THETA, X};
+use wise_core::state::{Controls, StateVector, H, Q, THETA, X};
 use wise_core::{Craft, Environment, HydroMethod, Model};
 
 /// RK4 substeps per 20 Hz control step that the study compares.
@@ -26,31 +35,55 @@ const SUBSTEPS: [usize; 6] = [1, 2, 4, 5, 10, 20];
 /// The control step, s.
 const CONTROL_DT: f64 = 0.05;
 
-/// The states at every control instant of a run from `s0` under `controls` for `duration`
-/// s: RK4 with `substeps` per control step, or the reference (`None`).
-fn fly(model: &Model, s0: StateVector, controls: Controls, duration: f64, substeps: Option<usize>) -> Vec<StateVector> {
+/// How a run is integrated.
+#[derive(Clone, Copy)]
+enum Step {
+    /// The engine's control step with this many substeps.
+    Engine(usize),
+    /// Plain RK4 on all eight states, this many substeps, no flight step.
+    Plain(usize),
+    /// The reference.
+    Reference,
+}
+
+/// The states at every control instant of a run from `s0` under `controls` for `duration` s.
+fn fly(model: &Model, s0: StateVector, controls: Controls, duration: f64, step: Step) -> Vec<StateVector> {
     let mut s = s0;
     let mut out = vec![s];
     let f = |y: &StateVector| model.derivatives(y, &controls);
+    let corners = &model.craft.keel_corners;
+    let clear = |y: &StateVector| clearance(corners, y) >= 0.0;
     let reference = Dopri5::reference();
     let mut stats = Dopri5Stats::default();
     for _ in 0..(duration / CONTROL_DT).round() as usize {
-        s = match substeps {
-            Some(n) => {
+        s = match step {
+            Step::Engine(n) => {
+                let flying = clearance(corners, &s) >= FLIGHT_START_CLEARANCE;
+                let clear: Option<&dyn Fn(&StateVector) -> bool> = if flying { Some(&clear) } else { None };
+                control_step(
+                    |_, y| f(y),
+                    clear,
+                    &model.craft.actuators,
+                    &controls,
+                    &s,
+                    CONTROL_DT / n as f64,
+                    n,
+                )
+            }
+            Step::Plain(n) => {
                 let dt = CONTROL_DT / n as f64;
                 (0..n).fold(s, |y, _| rk4_step(f, &y, dt))
             }
-            None => reference.integrate(f, &s, CONTROL_DT, &mut stats),
+            Step::Reference => reference.integrate(f, &s, CONTROL_DT, &mut stats),
         };
         out.push(s);
     }
     out
 }
 
-/// One violent case: its largest errors in x (m), h (m) and pitch (deg) over the run, per
-/// substep count.
-fn violent_case(model: &Model, name: &str, s0: StateVector, controls: Controls, duration: f64) {
-    let reference = fly(model, s0, controls, duration, None);
+/// One case: its largest errors in x (m), h (m) and pitch (deg) over the run, per step.
+fn case(model: &Model, name: &str, s0: StateVector, controls: Controls, duration: f64) {
+    let reference = fly(model, s0, controls, duration, Step::Reference);
     let h_range = reference
         .iter()
         .map(|s| s[H])
@@ -59,6 +92,7 @@ fn violent_case(model: &Model, name: &str, s0: StateVector, controls: Controls, 
         .iter()
         .map(|s| s[THETA].to_degrees())
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| (lo.min(p), hi.max(p)));
+    let peak_rate = reference.iter().map(|s| s[Q].to_degrees().abs()).fold(0.0, f64::max);
     let weight = model.craft.mass() * model.env.gravity;
     let peak_water = reference
         .iter()
@@ -66,13 +100,22 @@ fn violent_case(model: &Model, name: &str, s0: StateVector, controls: Controls, 
         .fold(0.0, f64::max);
     println!(
         "\n### {name} ({duration} s; the reference's h from {:.2} to {:.2} m, pitch from {:.1} to {:.1} deg, \
-         peak water force {peak_water:.2} of the weight)\n",
+         pitch rate up to {peak_rate:.1} deg/s, peak water force {peak_water:.2} of the weight)\n",
         h_range.0, h_range.1, pitch_range.0, pitch_range.1
     );
-    println!("| dt (s) | substeps | largest error x (m) | largest error h (m) | largest error pitch (deg) |");
-    println!("|---|---|---|---|---|");
-    for n in SUBSTEPS {
-        let run = fly(model, s0, controls, duration, Some(n));
+    println!("| dt (s) | substeps | step | largest error x (m) | largest error h (m) | largest error pitch (deg) |");
+    println!("|---|---|---|---|---|---|");
+    let steps = SUBSTEPS
+        .iter()
+        .map(|&n| Step::Engine(n))
+        .chain([Step::Plain(1), Step::Plain(2)]);
+    for step in steps {
+        let (n, label) = match step {
+            Step::Engine(n) => (n, "engine"),
+            Step::Plain(n) => (n, "plain RK4"),
+            Step::Reference => unreachable!(),
+        };
+        let run = fly(model, s0, controls, duration, step);
         let worst = |k: usize, scale: f64| {
             run.iter()
                 .zip(&reference)
@@ -80,7 +123,7 @@ fn violent_case(model: &Model, name: &str, s0: StateVector, controls: Controls, 
                 .fold(0.0, f64::max)
         };
         println!(
-            "| {:.4} | {n} | {:.2e} | {:.2e} | {:.2e} |",
+            "| {:.4} | {n} | {label} | {:.2e} | {:.2e} | {:.2e} |",
             CONTROL_DT / n as f64,
             worst(X, 1.0),
             worst(H, 1.0),
@@ -131,7 +174,29 @@ fn main() {
         }
     }
     let model = Model::new(craft, Environment::default(), HydroMethod::Planing);
-    for case in violent_cases(&model) {
-        violent_case(&model, case.name, case.start, case.controls, case.duration_s);
+    for c in violent_cases(&model) {
+        case(&model, c.name, c.start, c.controls, c.duration_s);
+    }
+    let trim = wise_core::trim::trim(&model, 40.0, 2.0).expect("wise18 trims at 40 m/s, 2 m");
+    let mut perturbed = trim.state;
+    perturbed[H] += 0.05;
+    perturbed[THETA] += 0.5f64.to_radians();
+    perturbed[Q] += 1f64.to_radians();
+    case(
+        &model,
+        "ground effect: trimmed at 40 m/s and 2 m, perturbed, trim commands",
+        perturbed,
+        trim.controls,
+        30.0,
+    );
+    for (de, what) in [(-3.0, "nose-up"), (3.0, "nose-down")] {
+        let c = Controls::new(trim.controls.throttle, trim.controls.elevator + f64::to_radians(de));
+        case(
+            &model,
+            &format!("ground effect: elevator stepped 3 deg {what} from trim at 40 m/s and 2 m"),
+            trim.state,
+            c,
+            6.0,
+        );
     }
 }

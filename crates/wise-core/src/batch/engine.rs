@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 use super::StartDistribution;
 use crate::dynamics::{ForceBreakdown, Model};
 use crate::error::{Result, WiseError};
-use crate::integrator::rk4_step;
+use crate::hydro::hull::clearance;
+use crate::integrator::control::{control_step, flight_substeps, FLIGHT_START_CLEARANCE};
 use crate::kernel::{FlightKernel, Isa, LaneBlock, Precision, Regime, Vector, F4, F8, LANES, LANES32};
 use crate::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
 use crate::variation::{RandomizeConfig, Variation};
@@ -127,10 +128,11 @@ pub fn craft_rng(seed: u64, index: usize) -> ChaCha8Rng {
     r
 }
 
-/// Advance one craft, varied by `var`, by one control step of `substeps` RK4 steps in its
-/// weather; `false` (and the state and weather left as they were) if the result is not
-/// finite. A craft with weather then advances its clock and turbulence from its stream (calm
-/// craft draw nothing).
+/// Advance one craft, varied by `var`, by one control step of `substeps` physics steps of
+/// `dt` in its weather ([`crate::integrator::control`]: the actuators on their exact paths, and
+/// the flight step while the hull is clear of calm water); `false` (and the state and weather
+/// left as they were) if the result is not finite. A craft with weather then advances its
+/// clock and turbulence from its stream (calm craft draw nothing).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn advance(
@@ -143,21 +145,26 @@ pub(crate) fn advance(
     dt: f64,
     substeps: usize,
 ) -> bool {
-    let mut y = *s;
-    if weather.is_calm() && var.is_nominal() {
-        for _ in 0..substeps {
-            y = rk4_step(|x| model.derivatives(x, c), &y, dt);
-        }
+    let corners = &model.craft.keel_corners;
+    let clear = |x: &StateVector| clearance(corners, x) >= 0.0;
+    // Over a sea the surface is not the calm plane the clearance is measured from.
+    let flying = weather.sea().is_none() && clearance(corners, s) >= FLIGHT_START_CLEARANCE;
+    let clear: Option<&dyn Fn(&StateVector) -> bool> = if flying { Some(&clear) } else { None };
+    let act = &model.craft.actuators;
+    let y = if weather.is_calm() && var.is_nominal() {
+        control_step(|_, x| model.derivatives(x, c), clear, act, c, s, dt, substeps)
     } else {
-        for k in 0..substeps {
-            let t0 = dt * k as f64;
-            y = rk4_step_timed(
-                |t, x| model.derivatives_varied(x, c, &weather.local(t0 + t), var),
-                &y,
-                dt,
-            );
-        }
-    }
+        let w = &*weather;
+        control_step(
+            |t, x| model.derivatives_varied(x, c, &w.local(t), var),
+            clear,
+            act,
+            c,
+            s,
+            dt,
+            substeps,
+        )
+    };
     if !y.iter().all(|v| v.is_finite()) {
         return false;
     }
@@ -170,17 +177,6 @@ pub(crate) fn advance(
         weather.advance(&y, (ua * ua + wa * wa).sqrt(), dt * substeps as f64, rng);
     }
     true
-}
-
-/// One classical RK4 step of `dt` from `y` for ẏ = f(τ, y), τ the time into the step (0,
-/// dt/2, dt/2, dt): [`rk4_step`] for a non-autonomous system.
-#[inline]
-fn rk4_step_timed(f: impl Fn(f64, &StateVector) -> StateVector, y: &StateVector, dt: f64) -> StateVector {
-    let k1 = f(0.0, y);
-    let k2 = f(0.5 * dt, &(y + k1 * (0.5 * dt)));
-    let k3 = f(0.5 * dt, &(y + k2 * (0.5 * dt)));
-    let k4 = f(dt, &(y + k3 * dt));
-    y + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (dt / 6.0)
 }
 
 /// What the parallel iteration over craft yields: index, ((((state, fault flag), stream),
@@ -274,6 +270,29 @@ impl Block<'_> {
     }
 }
 
+/// The kernel's two groups of craft being filled ([`Regime`] as index), each up to `width`.
+struct Groups {
+    craft: [[usize; LANES32]; 2],
+    used: [usize; 2],
+    /// Craft per kernel call.
+    width: usize,
+}
+
+/// Craft handed back by a kernel call, to be stepped again in the wet group.
+#[derive(Default)]
+struct Requeued {
+    craft: [usize; LANES32],
+    len: usize,
+}
+
+impl IntoIterator for Requeued {
+    type Item = usize;
+    type IntoIter = std::iter::Take<std::array::IntoIter<usize, LANES32>>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.craft.into_iter().take(self.len)
+    }
+}
+
 /// How the engine advances craft by one control step: the model, the step, and the SIMD
 /// kernel when it is on.
 struct Stepper<'a> {
@@ -304,38 +323,81 @@ impl Stepper<'_> {
     /// that a group of flying craft skips the water's equations), each group's last padded with
     /// copies of its first lane, whose results are dropped; the others, and any lane the kernel
     /// refuses, by [`CraftMut::advance`].
+    ///
+    /// A flying craft whose flight step met the water ([`crate::integrator::control`]) joins the
+    /// group of wet craft, to be flown again from its start in `substeps` steps by the kernel when
+    /// it covers the water.
     fn advance(&self, b: &mut Block<'_>, controls: &[Option<Controls>]) {
         let width = self.precision.lanes();
-        let mut groups = [[0usize; LANES32]; 2];
-        let mut used = [0usize; 2];
+        let mut groups = Groups {
+            craft: [[0usize; LANES32]; 2],
+            used: [0usize; 2],
+            width,
+        };
         for (k, c) in controls.iter().enumerate() {
             let Some(c) = c else { continue };
             if let Some(regime) = self.kernel_group(b, k) {
-                let r = regime as usize;
-                groups[r][used[r]] = k;
-                used[r] += 1;
-                if used[r] == width {
-                    self.advance_group(b, &groups[r][..width], width, controls);
-                    used[r] = 0;
-                }
+                self.join(b, &mut groups, regime, k, controls);
             } else {
                 b.craft(k).advance(self.model, c, self.dt, self.substeps);
             }
         }
-        for (group, &n) in groups.iter().zip(&used) {
+        // The flying craft first: those whose flight step met the water join the wet.
+        for regime in [Regime::Clear, Regime::Wet] {
+            let r = regime as usize;
+            let n = std::mem::take(&mut groups.used[r]);
             if n > 0 {
-                self.advance_group(b, &group[..width], n, controls);
+                let group = groups.craft[r];
+                for k in self.advance_group(b, regime, &group[..width], n, controls) {
+                    self.join(b, &mut groups, Regime::Wet, k, controls);
+                }
             }
         }
     }
 
-    /// The kernel's step of the craft `group[..used]` of `b`; a lane it refuses (a non-finite
-    /// result, or the hull reached the water where the kernel has no water forces) is done again
-    /// by the scalar path from its start state, which the kernel left untouched.
-    fn advance_group(&self, b: &mut Block<'_>, group: &[usize], used: usize, controls: &[Option<Controls>]) {
+    /// Add craft `k` to the kernel's group of `regime`, and step the group once it is full (the
+    /// craft it sends back from a flight step joining the wet group in turn).
+    fn join(&self, b: &mut Block<'_>, groups: &mut Groups, regime: Regime, k: usize, controls: &[Option<Controls>]) {
+        let r = regime as usize;
+        groups.craft[r][groups.used[r]] = k;
+        groups.used[r] += 1;
+        if groups.used[r] == groups.width {
+            groups.used[r] = 0;
+            let group = groups.craft[r];
+            for again in self.advance_group(b, regime, &group[..groups.width], groups.width, controls) {
+                self.join(b, groups, Regime::Wet, again, controls);
+            }
+        }
+    }
+
+    /// The kernel's step of the craft `group[..used]` of `b`, all in `regime`: those clear of the
+    /// water fly the flight step ([`crate::integrator::control`]), the others `substeps` steps of
+    /// `dt`. A lane it refuses (a non-finite result, or the hull reached the water where the
+    /// kernel has no water forces or in the flight step) is done again by the scalar path from
+    /// its start state, which the kernel left untouched.
+    ///
+    /// Returns the craft of a flight step whose hull went into the water by more than the
+    /// kernel's margin when the kernel covers the water: the scalar path too would fly them again
+    /// in `substeps` steps, and the caller gives them to the kernel's wet group.
+    fn advance_group(
+        &self,
+        b: &mut Block<'_>,
+        regime: Regime,
+        group: &[usize],
+        used: usize,
+        controls: &[Option<Controls>],
+    ) -> Requeued {
+        let flight = flight_substeps(self.substeps);
+        let plan = if regime == Regime::Clear && flight < self.substeps {
+            (self.dt * self.substeps as f64 / flight as f64, flight, true)
+        } else {
+            (self.dt, self.substeps, false)
+        };
         match self.precision {
-            Precision::F64 => self.advance_lanes::<F4, LANES>(b, group, used, controls, FlightKernel::step),
-            Precision::F32 => self.advance_lanes::<F8, LANES32>(b, group, used, controls, FlightKernel::step32),
+            Precision::F64 => self.advance_lanes::<F4, LANES>(b, group, used, controls, plan, FlightKernel::step_with),
+            Precision::F32 => {
+                self.advance_lanes::<F8, LANES32>(b, group, used, controls, plan, FlightKernel::step32_with)
+            }
         }
     }
 
@@ -347,23 +409,30 @@ impl Stepper<'_> {
         group: &[usize],
         used: usize,
         controls: &[Option<Controls>],
-        step: impl Fn(&FlightKernel, &LaneBlock<V>, f64, usize) -> ([V::Wide; STATE_DIM], [bool; L]),
-    ) {
+        (dt, substeps, stay_clear): (f64, usize, bool),
+        step: impl Fn(&FlightKernel, &LaneBlock<V>, f64, usize, bool) -> ([V::Wide; STATE_DIM], [bool; L], [bool; L]),
+    ) -> Requeued {
         let kernel = self.kernel.expect("only called with a kernel");
         let craft = |l: usize| group[if l < used { l } else { 0 }];
         let command = |l: usize| controls[craft(l)].expect("a craft with commands");
         let states: [&StateVector; L] = std::array::from_fn(|l| &b.states[craft(l)]);
         let commands: [(f64, f64); L] = std::array::from_fn(|l| (command(l).throttle, command(l).elevator));
         let lanes = LaneBlock::<V>::gather(&states, &commands);
-        let (y, good) = step(kernel, &lanes, self.dt, self.substeps);
+        let (y, good, wet) = step(kernel, &lanes, dt, substeps, stay_clear);
+        let requeue = stay_clear && kernel.constants().covers_water();
+        let mut again = Requeued::default();
         for l in 0..used {
             let k = group[l];
             if good[l] {
                 b.states[k] = StateVector::from_fn(|j, _| V::wide_lane(y[j], l));
+            } else if requeue && wet[l] {
+                again.craft[again.len] = k;
+                again.len += 1;
             } else {
                 b.craft(k).advance(self.model, &command(l), self.dt, self.substeps);
             }
         }
+        again
     }
 }
 

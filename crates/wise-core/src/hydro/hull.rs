@@ -203,6 +203,14 @@ impl HullGeometry {
     }
 }
 
+/// Height above the calm water of the lowest of the keel `corners` at state `s`, m
+/// ([`lowest_point_height`] at its height and pitch).
+#[inline]
+pub fn clearance(corners: &[(f64, f64); 4], s: &crate::state::StateVector) -> f64 {
+    let (st, ct) = s[crate::state::THETA].sin_cos();
+    lowest_point_height(corners, s[crate::state::H], st, ct)
+}
+
 /// Height above the calm water of the lowest of the keel `corners` (body (x, z), m) for CG
 /// height `h` (m) and pitch θ given as `s` = sinθ, `c` = cosθ; the keel is straight between them.
 #[inline]

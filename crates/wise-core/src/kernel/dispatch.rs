@@ -140,42 +140,70 @@ impl FlightKernel {
         &self.constants
     }
 
-    /// One control step of `substeps` RK4 steps of `dt` s for the [`LANES`] craft of `block`:
-    /// their new states (`[j].0[l]` entry j of lane l) and which lanes are good (result finite
-    /// and, unless the kernel covers the water, hull clear of it at every stage). A lane that is
-    /// not good must be recomputed by the scalar path from its start state.
+    /// `substeps` RK4 steps of `dt` s for the [`LANES`] craft of `block` (the actuators on their
+    /// exact paths, [`crate::integrator::rk4_steps`]): their new states (`[j].0[l]` entry j of
+    /// lane l) and which lanes are good (result finite and, unless the kernel covers the water,
+    /// hull clear of it at every stage). A lane that is not good must be recomputed by the scalar
+    /// path from its start state.
     pub fn step(&self, block: &LaneBlock<F4>, dt: f64, substeps: usize) -> ([F4; STATE_DIM], [bool; LANES]) {
-        let (y, good) = match self.isa {
+        let (y, good, _) = self.step_with(block, dt, substeps, false);
+        (y, good)
+    }
+
+    /// [`FlightKernel::step`]; with `stay_clear`, the hull must stay clear of the water at every
+    /// stage for a lane to be good even where the kernel covers the water (the flight step of
+    /// [`crate::integrator::control`]). Also which lanes had the hull in the water by more than
+    /// [`super::CLEARANCE_MARGIN`] at a stage state.
+    pub fn step_with(
+        &self,
+        block: &LaneBlock<F4>,
+        dt: f64,
+        substeps: usize,
+        stay_clear: bool,
+    ) -> ([F4; STATE_DIM], [bool; LANES], [bool; LANES]) {
+        let (y, good, wet) = match self.isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2Fma => {
                 #[allow(unsafe_code)]
                 // SAFETY: `Isa::Avx2Fma` is only ever stored by `with_isa`, after
                 // `is_x86_feature_detected!` found AVX2 and FMA on this CPU.
                 unsafe {
-                    step_avx2(&self.constants, &block.state, &block.controls, dt, substeps)
+                    step_avx2(&self.constants, &block.state, &block.controls, dt, substeps, stay_clear)
                 }
             }
-            _ => step_baseline(&self.constants, &block.state, &block.controls, dt, substeps),
+            _ => step_baseline(&self.constants, &block.state, &block.controls, dt, substeps, stay_clear),
         };
-        (y, good.to_bools())
+        (y, good.to_bools(), wet.to_bools())
     }
 
     /// [`FlightKernel::step`] with the derivative in f32 over [`LANES32`] craft (the state and
     /// the RK4 sums in f64, [`Precision::F32`]).
     pub fn step32(&self, block: &LaneBlock<F8>, dt: f64, substeps: usize) -> ([Wide8; STATE_DIM], [bool; LANES32]) {
-        let (y, good) = match self.isa {
+        let (y, good, _) = self.step32_with(block, dt, substeps, false);
+        (y, good)
+    }
+
+    /// [`FlightKernel::step_with`] in f32 ([`FlightKernel::step32`]).
+    pub fn step32_with(
+        &self,
+        block: &LaneBlock<F8>,
+        dt: f64,
+        substeps: usize,
+        stay_clear: bool,
+    ) -> ([Wide8; STATE_DIM], [bool; LANES32], [bool; LANES32]) {
+        let (y, good, wet) = match self.isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2Fma => {
                 #[allow(unsafe_code)]
                 // SAFETY: `Isa::Avx2Fma` is only ever stored by `with_isa`, after
                 // `is_x86_feature_detected!` found AVX2 and FMA on this CPU.
                 unsafe {
-                    step32_avx2(&self.constants, &block.state, &block.controls, dt, substeps)
+                    step32_avx2(&self.constants, &block.state, &block.controls, dt, substeps, stay_clear)
                 }
             }
-            _ => step32_baseline(&self.constants, &block.state, &block.controls, dt, substeps),
+            _ => step32_baseline(&self.constants, &block.state, &block.controls, dt, substeps, stay_clear),
         };
-        (y, good.to_bools())
+        (y, good.to_bools(), wet.to_bools())
     }
 }
 
@@ -188,8 +216,9 @@ fn step32_avx2(
     c: &[F8; 2],
     dt: f64,
     substeps: usize,
-) -> ([Wide8; STATE_DIM], M8) {
-    flight::step_lanes::<F8>(k, s, c, dt, substeps)
+    stay_clear: bool,
+) -> ([Wide8; STATE_DIM], M8, M8) {
+    flight::step_lanes::<F8>(k, s, c, dt, substeps, stay_clear)
 }
 
 /// [`flight::step_lanes`] in f32 compiled for the target's baseline.
@@ -200,15 +229,23 @@ fn step32_baseline(
     c: &[F8; 2],
     dt: f64,
     substeps: usize,
-) -> ([Wide8; STATE_DIM], M8) {
-    flight::step_lanes::<F8>(k, s, c, dt, substeps)
+    stay_clear: bool,
+) -> ([Wide8; STATE_DIM], M8, M8) {
+    flight::step_lanes::<F8>(k, s, c, dt, substeps, stay_clear)
 }
 
 /// [`flight::step_lanes`] compiled for AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn step_avx2(k: &FlightConstants, s: &[F4; STATE_DIM], c: &[F4; 2], dt: f64, substeps: usize) -> ([F4; STATE_DIM], M4) {
-    flight::step_lanes::<F4>(k, s, c, dt, substeps)
+fn step_avx2(
+    k: &FlightConstants,
+    s: &[F4; STATE_DIM],
+    c: &[F4; 2],
+    dt: f64,
+    substeps: usize,
+    stay_clear: bool,
+) -> ([F4; STATE_DIM], M4, M4) {
+    flight::step_lanes::<F4>(k, s, c, dt, substeps, stay_clear)
 }
 
 /// [`flight::step_lanes`] compiled for the target's baseline.
@@ -219,6 +256,7 @@ fn step_baseline(
     c: &[F4; 2],
     dt: f64,
     substeps: usize,
-) -> ([F4; STATE_DIM], M4) {
-    flight::step_lanes::<F4>(k, s, c, dt, substeps)
+    stay_clear: bool,
+) -> ([F4; STATE_DIM], M4, M4) {
+    flight::step_lanes::<F4>(k, s, c, dt, substeps, stay_clear)
 }

@@ -24,9 +24,12 @@ use crate::state::{StateVector, CONTROL_DIM, ELEVATOR, H, Q, STATE_DIM, THETA, T
 
 /// Least height, m, of the hull's lowest keel corner above the calm water at every RK stage of a
 /// step for the kernel to keep a lane when it has no water forces (hull methods other than
-/// `planing`) (the scalar path switches the water off at 0; the margin
-/// keeps lanes whose sines differ from the scalar's by an ulp off the boundary).
-pub const CLEARANCE_MARGIN: f64 = 1e-6;
+/// `planing`) or flies the flight step; and at the start, for a craft to join the kernel's group
+/// of flying craft. The scalar path switches the water off at 0, and keeps the flight step while
+/// the hull stays at or above 0 ([`crate::integrator::control`]); the margin keeps lanes whose
+/// sines differ from the scalar's by an ulp off the boundary. The same value as the flight
+/// step's start clearance, so that the kernel's groups and the scalar path's rule agree.
+pub const CLEARANCE_MARGIN: f64 = crate::integrator::control::FLIGHT_START_CLEARANCE;
 
 /// Lowest airspeed used for rate terms, m/s (as in [`crate::aero::analytic`]).
 const MIN_RATE_AIRSPEED: f64 = 1.0;
@@ -208,18 +211,25 @@ fn thrust<V: Vector>(p: &Propulsion, rho: f64, throttle: V, v: V) -> V {
     }
 }
 
-/// ẏ of the lanes `s` under commands `c` (the scalar path's derivative over calm water), and
-/// which lanes the kernel may keep: all with the water's forces, otherwise those whose hull is
-/// clear of the water by [`CLEARANCE_MARGIN`] at `s` (their water forces are zero).
+/// ẏ of the lanes `s` under commands `c` (the scalar path's derivative over calm water); which
+/// lanes have the hull clear of the water by [`CLEARANCE_MARGIN`] at `s` (where the kernel has
+/// no water forces, the only lanes it may keep: theirs are zero); and which have it in the water
+/// by more than the margin (where the scalar path finds it in the water too).
 #[inline(always)]
-fn derivative<V: Vector>(k: &FlightConstants, s: &[V; STATE_DIM], c: &[V; CONTROL_DIM]) -> ([V; STATE_DIM], V::Mask) {
+fn derivative<V: Vector>(
+    k: &FlightConstants,
+    s: &[V; STATE_DIM],
+    c: &[V; CONTROL_DIM],
+) -> ([V; STATE_DIM], V::Mask, V::Mask) {
     let a = &k.aero;
     let ge = &a.ground_effect;
     let (st, ct) = s[THETA].sin_cos();
     let low = k.lowest_point(s[H], st, ct);
-    let (hydro, kept) = match &k.water {
-        Some(wk) => (water::forces(wk, s, st, ct, low), V::Mask::splat(true)),
-        None => (water::LaneForce::zero(), low.ge(V::splat(CLEARANCE_MARGIN))),
+    let clear = low.ge(V::splat(CLEARANCE_MARGIN));
+    let touched = low.lt(V::splat(-CLEARANCE_MARGIN));
+    let hydro = match &k.water {
+        Some(wk) => water::forces(wk, s, st, ct, low),
+        None => water::LaneForce::zero(),
     };
     // The wing's height (Craft::wing_height_sc) and the air-relative velocity in calm air with a
     // head wind (weather::air_relative_velocity with the air at rest: v_h = −W, v_up = 0).
@@ -298,7 +308,76 @@ fn derivative<V: Vector>(k: &FlightConstants, s: &[V; STATE_DIM], c: &[V; CONTRO
         .clamp(-act.throttle_rate, act.throttle_rate);
     d[ELEVATOR] = ((c[1].clamp(act.elevator_min, act.elevator_max) - s[ELEVATOR]) / act.elevator_time_constant)
         .clamp(-act.elevator_rate, act.elevator_rate);
-    (d, kept)
+    (d, clear, touched)
+}
+
+/// [`crate::actuators::LagPath`] over lanes, in the derivative's precision.
+#[derive(Clone, Copy)]
+struct LanePath<V> {
+    target: V,
+    sign: V,
+    error: V,
+    rate: f64,
+    time_constant: f64,
+    ramp_end: V,
+    ramp_end_error: V,
+}
+
+impl<V: Vector> LanePath<V> {
+    /// As [`crate::actuators::LagPath::new`].
+    #[inline(always)]
+    fn new(y0: V, target: V, time_constant: f64, rate: f64) -> Self {
+        let e0 = target - y0;
+        let error = e0.abs();
+        let knee = rate * time_constant;
+        let zero = V::splat(0.0);
+        LanePath {
+            target,
+            sign: e0.lt(zero).select(V::splat(-1.0), V::splat(1.0)),
+            error,
+            rate,
+            time_constant,
+            ramp_end: ((error - knee) / rate).max(zero),
+            ramp_end_error: error.min(V::splat(knee)),
+        }
+    }
+
+    /// As [`crate::actuators::LagPath::at`]; the exponent held at or below 0 in the ramp's lanes,
+    /// where the decay is not taken, so that it cannot overflow there.
+    #[inline(always)]
+    fn at(&self, t: f64) -> V {
+        let t = V::splat(t);
+        let ramp = self.error - t * self.rate;
+        let decay = self.ramp_end_error * ((-(t - self.ramp_end) / self.time_constant).min(V::splat(0.0))).exp();
+        self.target - self.sign * t.lt(self.ramp_end).select(ramp, decay)
+    }
+}
+
+/// The throttle's and elevator's paths of the lanes from `y` under the commands `c`.
+#[inline(always)]
+fn actuator_paths<V: Vector>(k: &FlightConstants, y: &[V::Wide; STATE_DIM], c: &[V; CONTROL_DIM]) -> [LanePath<V>; 2] {
+    let act = &k.actuators;
+    [
+        LanePath::new(
+            V::narrow(y[THROTTLE]),
+            c[0].clamp(0.0, 1.0),
+            act.throttle_time_constant,
+            act.throttle_rate,
+        ),
+        LanePath::new(
+            V::narrow(y[ELEVATOR]),
+            c[1].clamp(act.elevator_min, act.elevator_max),
+            act.elevator_time_constant,
+            act.elevator_rate,
+        ),
+    ]
+}
+
+/// Set the actuator entries of the lanes `y` to the paths' values `t` s into them.
+#[inline(always)]
+fn set_actuators<V: Vector>(y: &mut [V::Wide; STATE_DIM], paths: &[LanePath<V>; 2], t: f64) {
+    y[THROTTLE] = paths[0].at(t).widen();
+    y[ELEVATOR] = paths[1].at(t).widen();
 }
 
 /// `y + k·h` over every state entry.
@@ -311,12 +390,15 @@ fn axpy<W: Copy + std::ops::Add<Output = W> + std::ops::Mul<f64, Output = W>>(
     std::array::from_fn(|i| y[i] + k[i] * h)
 }
 
-/// One control step of `substeps` RK4 steps of `dt` s from the lanes `s` under the commands `c`
-/// held over it ([`crate::integrator::rk4_step`]'s arithmetic), the state and the sums in f64
-/// ([`Vector::Wide`]) and the derivative in the lanes' precision. Returns the lanes' new states
-/// and which lanes are good: every entry of the result finite and, without the water's forces,
-/// the hull clear by [`CLEARANCE_MARGIN`] at every stage state. Lanes that are not good must be
-/// recomputed by the scalar path.
+/// `substeps` RK4 steps of `dt` s from the lanes `s` under the commands `c` held over them
+/// ([`crate::integrator::rk4_steps`]'s arithmetic: the actuators on their exact paths), the
+/// state and the sums in f64 ([`Vector::Wide`]) and the derivative in the lanes' precision.
+/// Returns the lanes' new states and which lanes are good: every entry of the result finite and,
+/// where the kernel has no water forces or `stay_clear` asks it (the flight step,
+/// [`crate::integrator::control`]), the hull clear by [`CLEARANCE_MARGIN`] at every stage
+/// state. Lanes that are not good must be recomputed by the scalar path. Also which lanes had
+/// the hull in the water by more than [`CLEARANCE_MARGIN`] at a stage state (for a flight step,
+/// the lanes that the scalar path too would fly again in `substeps` steps).
 #[inline(always)]
 pub fn step_lanes<V: Vector>(
     k: &FlightConstants,
@@ -324,20 +406,27 @@ pub fn step_lanes<V: Vector>(
     c: &[V; CONTROL_DIM],
     dt: f64,
     substeps: usize,
-) -> ([V::Wide; STATE_DIM], V::Mask) {
+    stay_clear: bool,
+) -> ([V::Wide; STATE_DIM], V::Mask, V::Mask) {
     let mut y = *s;
     let mut good = V::Mask::splat(true);
+    let mut wet = V::Mask::splat(false);
+    let check_clear = stay_clear || k.water.is_none();
     // The four stages in one loop, so that the derivative is compiled once: stage i is evaluated
     // at y + kᵢ₋₁ · OFFSET[i−1] and weighs in by WEIGHT[i], summed as ((k₁ + 2k₂) + 2k₃) + k₄.
     const WEIGHT: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
     let offset = [0.5 * dt, 0.5 * dt, dt];
     for _ in 0..substeps {
+        let paths = actuator_paths(k, &y, c);
         let mut stage = y;
         let mut sum = y;
         for i in 0..4 {
-            let (d, kept) = derivative(k, &stage.map(V::narrow), c);
+            let (d, clear, touched) = derivative(k, &stage.map(V::narrow), c);
             let ki = d.map(V::widen);
-            good = good & kept;
+            if check_clear {
+                good = good & clear;
+            }
+            wet = wet | touched;
             sum = if i == 0 {
                 ki
             } else {
@@ -345,10 +434,12 @@ pub fn step_lanes<V: Vector>(
             };
             if i < 3 {
                 stage = axpy(&y, &ki, offset[i]);
+                set_actuators(&mut stage, &paths, offset[i]);
             }
         }
         let h = dt / 6.0;
         y = std::array::from_fn(|i| y[i] + sum[i] * h);
+        set_actuators(&mut y, &paths, dt);
         if !good.any() {
             break;
         }
@@ -356,7 +447,7 @@ pub fn step_lanes<V: Vector>(
     for v in &y {
         good = good & V::wide_is_finite(*v);
     }
-    (y, good)
+    (y, good, wet)
 }
 
 /// The lanes of one kernel call: states (f64) and commands in structure-of-arrays form, in the

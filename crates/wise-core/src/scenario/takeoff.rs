@@ -5,7 +5,9 @@
 use serde::Serialize;
 
 use crate::dynamics::{ForceBreakdown, Model, FORCE_NAMES};
-use crate::integrator::{rk4_step, Dopri5, Dopri5Stats};
+use crate::hydro::hull::clearance;
+use crate::integrator::control::FLIGHT_START_CLEARANCE;
+use crate::integrator::{flight_step, rk4_steps, Dopri5, Dopri5Stats};
 use crate::smooth::smoothstep;
 use crate::state::{earth_velocity, Controls, StateVector, ELEVATOR, H, STATE_NAMES, THETA, THROTTLE, X};
 
@@ -49,7 +51,8 @@ impl ElevatorSchedule {
 /// How each control step is integrated.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Stepper {
-    /// Fixed-step RK4 with this many substeps per control step.
+    /// The engine's control step ([`crate::integrator::control`]: RK4 with the actuators on
+    /// their exact paths, and the flight step clear of the water) with this many substeps.
     Rk4 {
         /// Substeps per control step, ≥ 1.
         substeps: usize,
@@ -239,14 +242,31 @@ pub fn run_takeoff(model: &Model, spec: &TakeoffSpec) -> TakeoffResult {
         let f = |y: &StateVector| model.derivatives(y, &c);
         match spec.stepper {
             Stepper::Rk4 { substeps } => {
+                // The engine's control step (crate::integrator::control), sampled at each of its
+                // RK4 steps.
                 let dt = spec.control_dt / substeps as f64;
-                for j in 0..substeps {
-                    s = rk4_step(f, &s, dt);
+                let act = &model.craft.actuators;
+                let corners = &model.craft.keel_corners;
+                let clear = |y: &StateVector| clearance(corners, y) >= 0.0;
+                let flown = (clearance(corners, &s) >= FLIGHT_START_CLEARANCE)
+                    .then(|| flight_step(|_, y| f(y), &clear, act, &c, &s, dt, substeps))
+                    .flatten();
+                if let Some(next) = flown {
+                    s = next;
                     samples.push(TakeoffSample {
-                        t: t0 + (j + 1) as f64 * dt,
+                        t: t0 + spec.control_dt,
                         state: s,
                         forces: model.forces(&s),
                     });
+                } else {
+                    for j in 0..substeps {
+                        s = rk4_steps(|_, y| f(y), act, &c, &s, dt, 1);
+                        samples.push(TakeoffSample {
+                            t: t0 + (j + 1) as f64 * dt,
+                            state: s,
+                            forces: model.forces(&s),
+                        });
+                    }
                 }
             }
             Stepper::Reference(ref integ) => {

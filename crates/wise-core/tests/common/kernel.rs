@@ -2,19 +2,23 @@
 //! per-entry comparison of a kernel lane with it.
 
 use wise_core::hydro::hull::lowest_point_height;
-use wise_core::integrator::rk4_step;
+use wise_core::integrator::rk4_steps;
 use wise_core::kernel::{LaneBlock, F4};
 use wise_core::state::{Controls, StateVector, H, STATE_DIM, STATE_NAMES, THETA};
 use wise_core::Model;
 
-/// The scalar reference: `substeps` RK4 steps of the calm, nominal craft (what the engine's
-/// scalar `advance` does for such a craft).
+/// The scalar reference of [`wise_core::kernel::FlightKernel::step`]: `substeps` RK4 steps of
+/// the calm, nominal craft with the actuators on their exact paths (what the engine's scalar
+/// `advance` does for such a craft on the water, and in the air without the flight step).
 pub fn scalar_step(model: &Model, s: &StateVector, c: &Controls, dt: f64, substeps: usize) -> StateVector {
-    let mut y = *s;
-    for _ in 0..substeps {
-        y = rk4_step(|x| model.derivatives(x, c), &y, dt);
-    }
-    y
+    rk4_steps(
+        |_, x| model.derivatives(x, c),
+        &model.craft.actuators,
+        c,
+        s,
+        dt,
+        substeps,
+    )
 }
 
 /// Lowest keel corner's height above the calm water at state `s`, m.
