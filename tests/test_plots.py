@@ -45,10 +45,13 @@ def test_force_history_reproduces_the_core_summary(planing: dict) -> None:
     # The forces are those of a simulator stepped with the same commands.
     sim = wise_gym.Simulator(num_craft=1, hydro="planing", num_threads=1)
     sim.reset(state=planing["states"][:1].copy())
+    # (The history has a row per RK4 step, one or two per control step: the rows at the control
+    # instants are the simulator's.)
+    t = planing["t"]
     for step, command in enumerate(planing["commands"][:200], start=1):
         sim.step(command[None, :].copy())
-        forces = planing["forces"][sim.substeps * step]
-        np.testing.assert_allclose(sim.forces()[0], forces, rtol=1e-12, atol=1e-9)
+        (row,) = np.flatnonzero(np.abs(t - step * sim.control_dt) < 1e-9)
+        np.testing.assert_allclose(sim.forces()[0], planing["forces"][row], rtol=1e-12, atol=1e-9)
 
 
 def test_rollout_history_follows_one_craft() -> None:

@@ -91,19 +91,23 @@ def test_takeoff_history_has_the_documented_layout(takeoff_run, make_sim, hydro:
     assert SUMMARY_KEYS <= run.keys()
     t, states, commands = run["t"], run["states"], run["commands"]
     assert run["hydro"] == hydro and run["dt_s"] == 0.025
-    # 600 control steps of 0.05 s over 30 s, a row per RK4 step plus the start: two of 0.025 s per
-    # control step on the water, one of 0.05 s (the flight step) once the hull is clear of it.
+    # 600 control steps of 0.05 s over 30 s, a row per RK4 step plus the start: one of 0.05 s per
+    # control step that kept its long step (the water step on the water, the flight step clear of
+    # it), two of 0.025 s where the physics steps were flown.
     assert commands.shape == (600, 2) and commands.dtype == np.float64
     assert states.dtype == np.float64 and states.shape == (t.size, 8)
     assert 600 + 1 < t.size < 2 * 600 + 1 and t[0] == 0.0
     gaps = np.diff(t)
-    assert np.all(np.isclose(gaps, 0.025, rtol=0, atol=1e-9) | np.isclose(gaps, 0.05, rtol=0, atol=1e-9))
+    long = np.isclose(gaps, 0.05, rtol=0, atol=1e-9)
+    physics = np.isclose(gaps, 0.025, rtol=0, atol=1e-9)
+    assert np.all(long | physics)
     instants = np.rint(t / 0.05)
     on_instant = np.abs(t - 0.05 * instants) < 1e-9
     assert_array_equal(instants[on_instant], np.arange(601))  # every control instant, once
-    # Flight steps after the water run only: none starts before lift-off (CG at 1 m).
-    flight_step_starts = t[:-1][np.isclose(gaps, 0.05, rtol=0, atol=1e-9)]
-    assert flight_step_starts.size > 0 and flight_step_starts.min() >= run["liftoff_time_s"] - 0.05
+    # The water run keeps nearly every water step: of the control steps before lift-off (CG at
+    # 1 m), over nine in ten are one long step.
+    before = t[:-1] < run["liftoff_time_s"] - 0.05
+    assert long[before].sum() > 0.9 * np.rint(run["liftoff_time_s"] / 0.05)
     # The scripted program (the core's TAKEOFF_SCHEDULE): full throttle, the initial elevator until
     # the rotation, a monotone ramp, the rotated elevator after it.
     sched = TAKEOFF_SCHEDULE
@@ -172,26 +176,31 @@ def test_simulator_fed_the_takeoff_commands_reproduces_it_bitwise(takeoff_run, m
 @pytest.mark.parametrize("hydro", HYDROS)
 def test_one_substep_simulator_reproduces_every_physics_step(takeoff_run, make_sim, hydro: str) -> None:
     run = takeoff_run(hydro)
-    states, commands = run["states"], run["commands"]
-    sim = make_sim(num_craft=1, hydro=hydro, dt=0.025, substeps=1)
+    t, states, commands = run["t"], run["states"], run["commands"]
+    # The control steps the take-off flew in its physics steps (two rows 0.025 s apart: the water
+    # step refused, as from rest), each started again from its row by a one-substep Simulator
+    # under its command held over two of its 0.025 s control steps: bitwise on the scalar path,
+    # within 1e-9 through the SIMD kernel.
+    gaps = np.diff(t)
+    physics = np.isclose(gaps, 0.025, rtol=0, atol=1e-9)
+    on_instant = np.abs(t - 0.05 * np.rint(t / 0.05)) < 1e-9
+    starts = np.flatnonzero(on_instant[:-2] & physics[:-1] & physics[1:])
+    assert starts.size >= 2 and starts[0] == 0
+    held = commands[np.rint(t[starts] / 0.05).astype(int)]
+    sim = make_sim(num_craft=starts.size, hydro=hydro, dt=0.025, substeps=1)
     assert sim.control_dt == 0.025
-    # Each 0.05 s command is held over two 0.025 s control steps: bitwise on the scalar path, within
-    # 1e-9 through the SIMD kernel, on the water (the take-off's rows 0.025 s apart, up to its first
-    # flight step; one substep has no longer flight step).
-    gaps = np.diff(run["t"])
-    on_water = int(np.argmax(gaps > 0.03)) if (gaps > 0.03).any() else len(gaps)
-    assert on_water > 400  # the water run
     for kernel in (False, True):
         sim.set_kernel(kernel)
         try:
-            sim.reset(state=states[0:1].copy())
-            got = sim.rollout(np.repeat(commands, 2, axis=0).reshape(-1, 1, 2))[:, 0]
+            sim.reset(state=states[starts].copy())
+            got = sim.rollout(np.stack([held, held]))
         finally:
             sim.set_kernel(True)
+        want = np.stack([states[starts], states[starts + 1], states[starts + 2]])
         if kernel:
-            assert_allclose(got[: on_water + 1], states[: on_water + 1], rtol=1e-9, atol=1e-9)
+            assert_allclose(got, want, rtol=1e-9, atol=1e-9)
         else:
-            assert_array_equal(got[: on_water + 1], states[: on_water + 1])
+            assert_array_equal(got, want)
 
 
 @pytest.mark.parametrize("hydro", HYDROS)
@@ -355,7 +364,8 @@ def test_masked_reset_draws_only_for_the_selected_craft(make_sim) -> None:
 
 def at_control_instants(run: dict) -> np.ndarray:
     """Which rows of a take-off history fall on a 0.05 s control instant (the history has a row per
-    RK4 step: two per control step on the water, one in the flight step)."""
+    RK4 step: one per control step that kept its long step, two where the physics steps were
+    flown)."""
     t = run["t"]
     return np.abs(t - 0.05 * np.rint(t / 0.05)) < 1e-9
 

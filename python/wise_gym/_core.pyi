@@ -17,6 +17,7 @@ LIFTOFF_HEIGHT_M: float
 TASKS: list[str]
 TASK_IDS: dict[str, str]
 TAKEOFF_SCHEDULE: dict[str, float]
+WATER_STEP_TOLERANCE: list[float]
 ENVIRONMENT: dict[str, float]
 DEFAULTS: dict[str, Any]
 LIMITS: dict[str, int]

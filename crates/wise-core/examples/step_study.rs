@@ -1,6 +1,7 @@
 //! Convergence study of the physics step over the whole scripted take-off: the engine's control
-//! step (`wise_core::integrator::control`: RK4 with the actuators on their exact paths, and the
-//! flight step of up to two physics steps while the hull is clear of the water) with 1 to 20
+//! step (`wise_core::integrator::control`: RK4 with the actuators on their exact paths, the
+//! flight step of up to two physics steps while the hull is clear of the water, and the water
+//! step of the same length on it while its error estimate is within tolerance) with 1 to 20
 //! substeps per 20 Hz control step against adaptive Dormand–Prince 5(4) at rtol = atol = 1e-10
 //! (restarted at each control step, with the same held commands).
 //!
@@ -8,7 +9,8 @@
 //! cargo run --release -p wise-core --example step_study
 //! ```
 //! Prints a Markdown table per hydro method: the error in x and h at the reference's
-//! lift-off (the nearest control instant), and in lift-off time and distance. Then the
+//! lift-off (the nearest control instant), and in lift-off time and distance, and how many of
+//! the default step's control steps on the water kept the water step. Then the
 //! violent cases a learning policy causes, on the tasks' `planing` hull, each flown with
 //! commands held over 20 Hz control steps: a water impact (level flight at 35 m/s sinking
 //! at 3 m/s onto the water, throttle idle: the touchdown, the bounce and the run-out) and
@@ -18,14 +20,14 @@
 //! from trim and held 6 s (the stepped commands set the actuators moving, whose rate limits and
 //! 0.05 s servo lag are the craft's stiffest dynamics). For them the table gives the largest
 //! error over the whole run, at every control instant, in x, h and pitch, of the engine's step
-//! and, for comparison, of plain RK4 on all eight states without the flight step (the first
-//! release's step).
+//! and, for comparison, of plain RK4 on all eight states without the long steps (the first
+//! release's step), and again the share of water steps kept.
 
 use std::sync::Arc;
 
 use wise_core::hydro::hull::clearance;
 use wise_core::integrator::control::FLIGHT_START_CLEARANCE;
-use wise_core::integrator::{control_step, rk4_step, Dopri5, Dopri5Stats};
+use wise_core::integrator::{control_step, rk4_step, water_step, Dopri5, Dopri5Stats, Start};
 use wise_core::scenario::{run_takeoff, violent_cases, Stepper, TakeoffSpec};
 use wise_core::state::{Controls, StateVector, H, Q, THETA, X};
 use wise_core::{Craft, Environment, HydroMethod, Model};
@@ -40,7 +42,7 @@ const CONTROL_DT: f64 = 0.05;
 enum Step {
     /// The engine's control step with this many substeps.
     Engine(usize),
-    /// Plain RK4 on all eight states, this many substeps, no flight step.
+    /// Plain RK4 on all eight states, this many substeps, no long steps.
     Plain(usize),
     /// The reference.
     Reference,
@@ -58,11 +60,14 @@ fn fly(model: &Model, s0: StateVector, controls: Controls, duration: f64, step: 
     for _ in 0..(duration / CONTROL_DT).round() as usize {
         s = match step {
             Step::Engine(n) => {
-                let flying = clearance(corners, &s) >= FLIGHT_START_CLEARANCE;
-                let clear: Option<&dyn Fn(&StateVector) -> bool> = if flying { Some(&clear) } else { None };
+                let start = if clearance(corners, &s) >= FLIGHT_START_CLEARANCE {
+                    Start::Clear(&clear)
+                } else {
+                    Start::CalmWater
+                };
                 control_step(
                     |_, y| f(y),
-                    clear,
+                    start,
                     &model.craft.actuators,
                     &controls,
                     &s,
@@ -109,6 +114,7 @@ fn case(model: &Model, name: &str, s0: StateVector, controls: Controls, duration
         .iter()
         .map(|&n| Step::Engine(n))
         .chain([Step::Plain(1), Step::Plain(2)]);
+    let mut default_run = Vec::new();
     for step in steps {
         let (n, label) = match step {
             Step::Engine(n) => (n, "engine"),
@@ -129,7 +135,50 @@ fn case(model: &Model, name: &str, s0: StateVector, controls: Controls, duration
             worst(H, 1.0),
             worst(THETA, 1f64.to_degrees())
         );
+        if matches!(step, Step::Engine(n) if n == wise_core::scenario::DEFAULT_SUBSTEPS) {
+            default_run = run;
+        }
     }
+    // The engine's decisions, taken again from the default run's start states.
+    let corners = &model.craft.keel_corners;
+    let n = wise_core::scenario::DEFAULT_SUBSTEPS;
+    let wet: Vec<&StateVector> = default_run[..default_run.len() - 1]
+        .iter()
+        .filter(|s| clearance(corners, s) < FLIGHT_START_CLEARANCE)
+        .collect();
+    let kept = wet
+        .iter()
+        .filter(|s| {
+            let f = |_: f64, y: &StateVector| model.derivatives(y, &controls);
+            water_step(f, &model.craft.actuators, &controls, s, CONTROL_DT / n as f64, n).is_some()
+        })
+        .count();
+    if !wet.is_empty() {
+        println!(
+            "\nAt the default step, {kept} of the {} control steps that start on the water keep the water step ({:.1} %).",
+            wet.len(),
+            100.0 * kept as f64 / wet.len() as f64
+        );
+    }
+}
+
+/// Of a take-off's control steps that start on the water, how many kept the water step (one
+/// sample of the history; the physics steps give one per RK4 step), and how many there were.
+fn water_steps_kept(model: &Model, samples: &[wise_core::scenario::TakeoffSample]) -> (usize, usize) {
+    let corners = &model.craft.keel_corners;
+    let (mut kept, mut wet) = (0, 0);
+    let mut i = 0;
+    while i + 1 < samples.len() {
+        // The samples of the control step that starts at samples[i]: up to the next control instant.
+        let end = ((samples[i].t / CONTROL_DT).round() + 1.0) * CONTROL_DT;
+        let n = samples[i + 1..].iter().take_while(|s| s.t <= end + 1e-9).count();
+        if clearance(corners, &samples[i].state) < FLIGHT_START_CLEARANCE {
+            wet += 1;
+            kept += usize::from(n == 1);
+        }
+        i += n;
+    }
+    (kept, wet)
 }
 
 fn main() {
@@ -155,6 +204,7 @@ fn main() {
             "| dt (s) | substeps | error x (m) | error h (m) | error lift-off time (s) | error lift-off distance (m) |"
         );
         println!("|---|---|---|---|---|---|");
+        let mut default_run = None;
         for substeps in SUBSTEPS {
             let r = run_takeoff(&model, &TakeoffSpec::paper(substeps));
             let s = r.state_at(t_star).expect("inside the run");
@@ -171,7 +221,16 @@ fn main() {
                 (s[X] - s_ref[X]).abs(),
                 (s[H] - s_ref[H]).abs()
             );
+            if substeps == wise_core::scenario::DEFAULT_SUBSTEPS {
+                default_run = Some(r);
+            }
         }
+        let (kept, wet) = water_steps_kept(&model, &default_run.expect("the default is studied").samples);
+        println!(
+            "\nAt the default step, {kept} of the {wet} control steps that start on the water \
+             keep the water step ({:.1} %).",
+            100.0 * kept as f64 / wet as f64
+        );
     }
     let model = Model::new(craft, Environment::default(), HydroMethod::Planing);
     for c in violent_cases(&model) {

@@ -1,14 +1,17 @@
 //! The engine's control step (`wise_core::integrator::control`: the actuators on their exact
-//! paths, the flight step clear of the water) against adaptive Dormand–Prince 5(4) at 1e-10,
-//! the independent reference of the step study, on the motions it flies: ground-effect flight
-//! with the elevator stepped (the actuators' rate limit and 0.05 s lag are the stiffest
-//! dynamics), and a water impact (the hull's forces are where the equations lose smoothness).
-//! Through the batch engine at its defaults, with the SIMD kernel and on the scalar path.
+//! paths, the flight step clear of the water, the water step on it) against adaptive
+//! Dormand–Prince 5(4) at 1e-10, the independent reference of the step study, on the motions it
+//! flies: ground-effect flight with the elevator stepped (the actuators' rate limit and 0.05 s
+//! lag are the stiffest dynamics), a water impact and porpoising (the hull's forces are where
+//! the equations lose smoothness), and a take-off's water run from rest (where the water step
+//! is kept). Through the batch engine at its defaults, with the SIMD kernel and on the scalar
+//! path.
 
 mod common;
 
 use wise_core::batch::{BatchConfig, BatchEngine};
-use wise_core::integrator::{rk4_step, Dopri5, Dopri5Stats};
+use wise_core::integrator::{rk4_step, water_step, Dopri5, Dopri5Stats};
+use wise_core::scenario::takeoff::rest_state;
 use wise_core::scenario::violent_cases;
 use wise_core::state::{Controls, StateVector, H, THETA};
 use wise_core::trim::trim;
@@ -83,12 +86,15 @@ fn cases(model: &Model) -> Vec<(String, StateVector, Controls, f64)> {
             (format!("ground effect, elevator stepped {de} deg"), t.state, c, 6.0)
         })
         .collect();
-    let impact = violent_cases(model)[0];
+    for case in violent_cases(model) {
+        v.push((case.name.to_string(), case.start, case.controls, case.duration_s));
+    }
+    let c = Controls::new(1.0, 5f64.to_radians());
     v.push((
-        impact.name.to_string(),
-        impact.start,
-        impact.controls,
-        impact.duration_s,
+        "take-off from rest, full throttle, elevator 5 deg nose-down".to_string(),
+        rest_state(model, c.throttle, c.elevator),
+        c,
+        25.0,
     ));
     v
 }
@@ -121,35 +127,60 @@ fn one_plain_rk4_step_per_control_step_would_not() {
 }
 
 #[test]
-fn craft_clear_of_the_water_take_the_flight_step_and_others_the_physics_steps() {
-    // Two steps of the engine from the same craft, one in flight and one planing, against one
-    // RK4 step of 0.05 s and two of 0.025 s (the actuators at their commands, so that plain RK4
-    // is the engine's arithmetic): the flight step is taken exactly where the hull is clear.
+fn the_flight_step_in_the_air_the_water_step_on_a_smooth_run_the_physics_steps_through_an_impact() {
+    // One step of the engine from four craft against one RK4 step of 0.05 s and two of 0.025 s
+    // (the actuators at their commands, so that plain RK4 is the engine's arithmetic): in flight,
+    // pitching; running on the water under full throttle (the water step kept);
+    // and the water impact and porpoising starts (the estimate beyond the tolerance, the physics
+    // steps flown).
     let model = common::model(HydroMethod::Planing);
     let flying = trim(&model, 40.0, 2.0).expect("trims");
     // Pitching at 5 deg/s and sinking at 1 m/s, so that one step and two differ.
     let mut pitching = flying.state;
     pitching[wise_core::state::Q] += 5f64.to_radians();
     pitching[wise_core::state::W] += 1.0;
-    let wet = violent_cases(&model)[1];
+    // 10 s into the take-off from rest: running on the water at full throttle.
+    let full = Controls::new(1.0, 5f64.to_radians());
+    let running = run(
+        &model,
+        rest_state(&model, full.throttle, full.elevator),
+        full,
+        10.0,
+        How::Engine { kernel: false },
+    )[200];
+    assert!(wise_core::hydro::hull::clearance(&model.craft.keel_corners, &running) < 0.0);
+    let [impact, porpoising] = violent_cases(&model);
+    let starts = [
+        (pitching, flying.controls, true),
+        (running, full, true),
+        (impact.start, impact.controls, false),
+        (porpoising.start, porpoising.controls, false),
+    ];
     for kernel in [true, false] {
-        for (s0, c, flight) in [(pitching, flying.controls, true), (wet.start, wet.controls, false)] {
+        for (i, &(s0, c, long)) in starts.iter().enumerate() {
             let mut s0 = s0;
             (s0[6], s0[7]) = (c.throttle, c.elevator);
             let engine = run(&model, s0, c, CONTROL_DT, How::Engine { kernel })[1];
             let one = run(&model, s0, c, CONTROL_DT, How::PlainRk4(1))[1];
             let two = run(&model, s0, c, CONTROL_DT, How::PlainRk4(2))[1];
-            let (near, far) = if flight { (one, two) } else { (two, one) };
+            let (near, far) = if long { (one, two) } else { (two, one) };
             let d = |a: &StateVector, b: &StateVector| (a - b).abs().max();
             let (to_near, apart) = (d(&engine, &near), d(&near, &far));
             assert!(
                 to_near < 1e-12,
-                "kernel {kernel}, flight {flight}: {to_near:e} from its step"
+                "kernel {kernel}, start {i}: {to_near:e} from its step, {:e} from the other",
+                d(&engine, &far)
             );
             assert!(
                 apart > 100.0 * to_near.max(1e-14),
-                "kernel {kernel}, flight {flight}: the steps differ by {apart:e}"
+                "kernel {kernel}, start {i}: the steps differ by {apart:e}"
             );
+            if i > 0 {
+                // On the water the scalar water step decides the same.
+                let f = |_: f64, y: &StateVector| model.derivatives(y, &c);
+                let kept = water_step(f, &model.craft.actuators, &c, &s0, CONTROL_DT / 2.0, 2).is_some();
+                assert_eq!(kept, long, "start {i}");
+            }
         }
     }
 }
@@ -157,8 +188,9 @@ fn craft_clear_of_the_water_take_the_flight_step_and_others_the_physics_steps() 
 #[test]
 fn the_kernel_flies_the_touchdown_as_the_scalar_path_does() {
     // The water impact's motion, started with the hull 0.2 m clear of the water: its flight
-    // steps, the one that meets the water (flown again in two steps, by the kernel's wet group),
-    // the bounce and the run-out, kernel against scalar path at every control instant.
+    // steps, the one that meets the water (flown again in two steps, by the kernel's group of
+    // the physics steps), the bounce and the run-out on water steps kept and refused, kernel
+    // against scalar path at every control instant.
     let model = common::model(HydroMethod::Planing);
     let impact = violent_cases(&model)[0];
     let clear = |s: &StateVector| wise_core::hydro::hull::clearance(&model.craft.keel_corners, s);

@@ -394,7 +394,8 @@ fn c_savitskys_range_is_unchanged() {
 fn d_takeoff_never_asks_the_water_for_more_than_stagnation() {
     let model = common::model(HydroMethod::Planing);
     let r = run_takeoff(&model, &TakeoffSpec::paper(DEFAULT_SUBSTEPS));
-    assert!(r.samples.len() > 1000);
+    // A sample at least at every control instant of the 30 s run.
+    assert!(r.samples.len() > 600);
     let mut worst = (0.0_f64, 0.0);
     for s in &r.samples {
         let p = s.forces.dynamic_pressure_ratio;

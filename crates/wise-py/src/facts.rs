@@ -10,6 +10,7 @@ use wise_core::batch::{
 };
 use wise_core::craft::presets;
 use wise_core::hydro::{regime, PLANING_CV_BLEND, REGIME_NAMES};
+use wise_core::integrator::control::WATER_STEP_TOLERANCE;
 use wise_core::scenario::takeoff::ElevatorSchedule;
 use wise_core::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
 use wise_core::task::episode::LIFTOFF_HEIGHT_M;
@@ -270,6 +271,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     schedule.set_item("rotate_deg", s.rotate_deg)?;
     schedule.set_item("ramp_s", s.ramp_s)?;
     m.add("TAKEOFF_SCHEDULE", schedule)?;
+    m.add("WATER_STEP_TOLERANCE", WATER_STEP_TOLERANCE.to_vec())?;
     let env = Environment::default();
     let e = PyDict::new(py);
     e.set_item("gravity", env.gravity)?;

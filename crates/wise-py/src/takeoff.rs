@@ -10,9 +10,9 @@ use wise_core::{Environment, HydroMethod, Model};
 use crate::error::{argument, IntoPy};
 
 /// Run the scripted take-off; returns the summary as a dict, with the time history when
-/// `history` is true: `t` (K,) and `states` (K, S) at the start and the end of each RK4 step (two
-/// per control step on the water, one per control step in the flight step), `commands` (C, 2)
-/// per control step.
+/// `history` is true: `t` (K,) and `states` (K, S) at the start and the end of each RK4 step (one
+/// per control step that kept its flight or water step of 0.05 s, two where the physics steps
+/// were flown), `commands` (C, 2) per control step.
 #[pyfunction]
 #[pyo3(signature = (craft = "wise18", hydro = "planing", substeps = 2, history = false))]
 fn takeoff<'py>(

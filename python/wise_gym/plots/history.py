@@ -111,7 +111,8 @@ def history_from_states(
 def takeoff_history(
     hydro: str | None = None, craft: str | os.PathLike[str] | None = None, substeps: int | None = None
 ) -> dict[str, Any]:
-    """The paper's scripted take-off with its force breakdown at every physics step.
+    """The paper's scripted take-off with its force breakdown at every RK4 step of the engine (every
+    control instant, and between two where the control step was flown in its physics steps).
 
     The summary of ``wise_gym.takeoff`` is under ``"summary"`` (lift-off time, distance, ...), the
     throttle and elevator commands of each control step under ``"commands"``. ``None`` arguments

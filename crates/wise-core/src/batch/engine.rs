@@ -8,8 +8,8 @@ use super::StartDistribution;
 use crate::dynamics::{ForceBreakdown, Model};
 use crate::error::{Result, WiseError};
 use crate::hydro::hull::clearance;
-use crate::integrator::control::{control_step, flight_substeps, FLIGHT_START_CLEARANCE};
-use crate::kernel::{FlightKernel, Isa, LaneBlock, Precision, Regime, Vector, F4, F8, LANES, LANES32};
+use crate::integrator::control::{control_step, long_substeps, Start, FLIGHT_START_CLEARANCE};
+use crate::kernel::{FlightKernel, Isa, LaneBlock, Plan, Precision, Regime, Vector, F4, F8, LANES, LANES32};
 use crate::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
 use crate::variation::{RandomizeConfig, Variation};
 use crate::weather::{air_relative_velocity, Weather, WeatherConfig};
@@ -129,10 +129,10 @@ pub fn craft_rng(seed: u64, index: usize) -> ChaCha8Rng {
 }
 
 /// Advance one craft, varied by `var`, by one control step of `substeps` physics steps of
-/// `dt` in its weather ([`crate::integrator::control`]: the actuators on their exact paths, and
-/// the flight step while the hull is clear of calm water); `false` (and the state and weather
-/// left as they were) if the result is not finite. A craft with weather then advances its
-/// clock and turbulence from its stream (calm craft draw nothing).
+/// `dt` in its weather ([`crate::integrator::control`]: the actuators on their exact paths, the
+/// flight step while the hull is clear of calm water and the water step on it); `false` (and
+/// the state and weather left as they were) if the result is not finite. A craft with weather
+/// then advances its clock and turbulence from its stream (calm craft draw nothing).
 #[inline]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn advance(
@@ -148,16 +148,21 @@ pub(crate) fn advance(
     let corners = &model.craft.keel_corners;
     let clear = |x: &StateVector| clearance(corners, x) >= 0.0;
     // Over a sea the surface is not the calm plane the clearance is measured from.
-    let flying = weather.sea().is_none() && clearance(corners, s) >= FLIGHT_START_CLEARANCE;
-    let clear: Option<&dyn Fn(&StateVector) -> bool> = if flying { Some(&clear) } else { None };
+    let start = if weather.sea().is_some() {
+        Start::Sea
+    } else if clearance(corners, s) >= FLIGHT_START_CLEARANCE {
+        Start::Clear(&clear)
+    } else {
+        Start::CalmWater
+    };
     let act = &model.craft.actuators;
     let y = if weather.is_calm() && var.is_nominal() {
-        control_step(|_, x| model.derivatives(x, c), clear, act, c, s, dt, substeps)
+        control_step(|_, x| model.derivatives(x, c), start, act, c, s, dt, substeps)
     } else {
         let w = &*weather;
         control_step(
             |t, x| model.derivatives_varied(x, c, &w.local(t), var),
-            clear,
+            start,
             act,
             c,
             s,
@@ -270,15 +275,27 @@ impl Block<'_> {
     }
 }
 
-/// The kernel's two groups of craft being filled ([`Regime`] as index), each up to `width`.
+/// How a kernel group flies the control step ([`crate::integrator::control`]), the index of
+/// its slot in [`Groups`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Way {
+    /// The flight step (craft starting clear of the water).
+    Flight = 0,
+    /// The water step (craft starting on the water).
+    Water = 1,
+    /// The physics steps (a long step refused, or none longer than them).
+    Physics = 2,
+}
+
+/// The kernel's three groups of craft being filled ([`Way`] as index), each up to `width`.
 struct Groups {
-    craft: [[usize; LANES32]; 2],
-    used: [usize; 2],
+    craft: [[usize; LANES32]; 3],
+    used: [usize; 3],
     /// Craft per kernel call.
     width: usize,
 }
 
-/// Craft handed back by a kernel call, to be stepped again in the wet group.
+/// Craft handed back by a kernel call, to be stepped again in the physics steps.
 #[derive(Default)]
 struct Requeued {
     craft: [usize; LANES32],
@@ -318,80 +335,92 @@ impl Stepper<'_> {
         kernel.constants().regime(&b.states[k])
     }
 
+    /// The way a craft of `regime` flies its control step in the kernel: the flight or the water
+    /// step, or the physics steps when those are no longer (`substeps` = 1).
+    fn way(&self, regime: Regime) -> Way {
+        match regime {
+            _ if long_substeps(self.substeps) >= self.substeps => Way::Physics,
+            Regime::Clear => Way::Flight,
+            Regime::Wet => Way::Water,
+        }
+    }
+
     /// Advance every craft `k` of `b` with `controls[k]` given: those the kernel takes four at a
-    /// time (eight in f32), grouped by [`Regime`] (craft starting on the water apart from those clear of it, so
-    /// that a group of flying craft skips the water's equations), each group's last padded with
-    /// copies of its first lane, whose results are dropped; the others, and any lane the kernel
-    /// refuses, by [`CraftMut::advance`].
+    /// time (eight in f32), grouped by the way they fly ([`Way`]: craft starting on the water apart
+    /// from those clear of it, so that a group of flying craft skips the water's equations), each
+    /// group's last padded with copies of its first lane, whose results are dropped; the others,
+    /// and any lane the kernel refuses, by [`CraftMut::advance`].
     ///
-    /// A flying craft whose flight step met the water ([`crate::integrator::control`]) joins the
-    /// group of wet craft, to be flown again from its start in `substeps` steps by the kernel when
-    /// it covers the water.
+    /// A craft whose flight step met the water or whose water step was refused
+    /// ([`crate::integrator::control`]) joins the group of the physics steps, to be flown again
+    /// from its start by the kernel when it covers the water.
     fn advance(&self, b: &mut Block<'_>, controls: &[Option<Controls>]) {
         let width = self.precision.lanes();
         let mut groups = Groups {
-            craft: [[0usize; LANES32]; 2],
-            used: [0usize; 2],
+            craft: [[0usize; LANES32]; 3],
+            used: [0usize; 3],
             width,
         };
         for (k, c) in controls.iter().enumerate() {
             let Some(c) = c else { continue };
             if let Some(regime) = self.kernel_group(b, k) {
-                self.join(b, &mut groups, regime, k, controls);
+                self.join(b, &mut groups, self.way(regime), k, controls);
             } else {
                 b.craft(k).advance(self.model, c, self.dt, self.substeps);
             }
         }
-        // The flying craft first: those whose flight step met the water join the wet.
-        for regime in [Regime::Clear, Regime::Wet] {
-            let r = regime as usize;
-            let n = std::mem::take(&mut groups.used[r]);
+        // The long steps first: the craft they refuse join the physics steps.
+        for way in [Way::Flight, Way::Water, Way::Physics] {
+            let w = way as usize;
+            let n = std::mem::take(&mut groups.used[w]);
             if n > 0 {
-                let group = groups.craft[r];
-                for k in self.advance_group(b, regime, &group[..width], n, controls) {
-                    self.join(b, &mut groups, Regime::Wet, k, controls);
+                let group = groups.craft[w];
+                for k in self.advance_group(b, way, &group[..width], n, controls) {
+                    self.join(b, &mut groups, Way::Physics, k, controls);
                 }
             }
         }
     }
 
-    /// Add craft `k` to the kernel's group of `regime`, and step the group once it is full (the
-    /// craft it sends back from a flight step joining the wet group in turn).
-    fn join(&self, b: &mut Block<'_>, groups: &mut Groups, regime: Regime, k: usize, controls: &[Option<Controls>]) {
-        let r = regime as usize;
-        groups.craft[r][groups.used[r]] = k;
-        groups.used[r] += 1;
-        if groups.used[r] == groups.width {
-            groups.used[r] = 0;
-            let group = groups.craft[r];
-            for again in self.advance_group(b, regime, &group[..groups.width], groups.width, controls) {
-                self.join(b, groups, Regime::Wet, again, controls);
+    /// Add craft `k` to the kernel's group of `way`, and step the group once it is full (the
+    /// craft it sends back from a long step joining the physics steps in turn).
+    fn join(&self, b: &mut Block<'_>, groups: &mut Groups, way: Way, k: usize, controls: &[Option<Controls>]) {
+        let w = way as usize;
+        groups.craft[w][groups.used[w]] = k;
+        groups.used[w] += 1;
+        if groups.used[w] == groups.width {
+            groups.used[w] = 0;
+            let group = groups.craft[w];
+            for again in self.advance_group(b, way, &group[..groups.width], groups.width, controls) {
+                self.join(b, groups, Way::Physics, again, controls);
             }
         }
     }
 
-    /// The kernel's step of the craft `group[..used]` of `b`, all in `regime`: those clear of the
-    /// water fly the flight step ([`crate::integrator::control`]), the others `substeps` steps of
-    /// `dt`. A lane it refuses (a non-finite result, or the hull reached the water where the
-    /// kernel has no water forces or in the flight step) is done again by the scalar path from
-    /// its start state, which the kernel left untouched.
+    /// The kernel's step of the craft `group[..used]` of `b`, all flying `way`: the flight or
+    /// the water step ([`crate::integrator::control`]), or `substeps` steps of `dt`. A lane it
+    /// refuses (a non-finite result, the hull reached the water where the kernel has no water
+    /// forces or in the flight step, or a water step within the band of its tolerance) is done
+    /// again by the scalar path from its start state, which the kernel left untouched.
     ///
     /// Returns the craft of a flight step whose hull went into the water by more than the
-    /// kernel's margin when the kernel covers the water: the scalar path too would fly them again
-    /// in `substeps` steps, and the caller gives them to the kernel's wet group.
+    /// kernel's margin when the kernel covers the water, and of a water step whose estimate was
+    /// beyond its tolerance: the scalar path too would fly them again in `substeps` steps, and
+    /// the caller gives them to the kernel's group of the physics steps.
     fn advance_group(
         &self,
         b: &mut Block<'_>,
-        regime: Regime,
+        way: Way,
         group: &[usize],
         used: usize,
         controls: &[Option<Controls>],
     ) -> Requeued {
-        let flight = flight_substeps(self.substeps);
-        let plan = if regime == Regime::Clear && flight < self.substeps {
-            (self.dt * self.substeps as f64 / flight as f64, flight, true)
-        } else {
-            (self.dt, self.substeps, false)
+        let long = long_substeps(self.substeps);
+        let long_dt = self.dt * self.substeps as f64 / long as f64;
+        let plan = match way {
+            Way::Flight => (long_dt, long, Plan::Flight),
+            Way::Water => (long_dt, long, Plan::Water),
+            Way::Physics => (self.dt, self.substeps, Plan::Physics),
         };
         match self.precision {
             Precision::F64 => self.advance_lanes::<F4, LANES>(b, group, used, controls, plan, FlightKernel::step_with),
@@ -409,8 +438,8 @@ impl Stepper<'_> {
         group: &[usize],
         used: usize,
         controls: &[Option<Controls>],
-        (dt, substeps, stay_clear): (f64, usize, bool),
-        step: impl Fn(&FlightKernel, &LaneBlock<V>, f64, usize, bool) -> ([V::Wide; STATE_DIM], [bool; L], [bool; L]),
+        (dt, substeps, plan): (f64, usize, Plan),
+        step: impl Fn(&FlightKernel, &LaneBlock<V>, f64, usize, Plan) -> ([V::Wide; STATE_DIM], [bool; L], [bool; L]),
     ) -> Requeued {
         let kernel = self.kernel.expect("only called with a kernel");
         let craft = |l: usize| group[if l < used { l } else { 0 }];
@@ -418,14 +447,14 @@ impl Stepper<'_> {
         let states: [&StateVector; L] = std::array::from_fn(|l| &b.states[craft(l)]);
         let commands: [(f64, f64); L] = std::array::from_fn(|l| (command(l).throttle, command(l).elevator));
         let lanes = LaneBlock::<V>::gather(&states, &commands);
-        let (y, good, wet) = step(kernel, &lanes, dt, substeps, stay_clear);
-        let requeue = stay_clear && kernel.constants().covers_water();
+        let (y, good, again_mask) = step(kernel, &lanes, dt, substeps, plan);
+        let requeue = plan != Plan::Physics && kernel.constants().covers_water();
         let mut again = Requeued::default();
         for l in 0..used {
             let k = group[l];
             if good[l] {
                 b.states[k] = StateVector::from_fn(|j, _| V::wide_lane(y[j], l));
-            } else if requeue && wet[l] {
+            } else if requeue && again_mask[l] {
                 again.craft[again.len] = k;
                 again.len += 1;
             } else {

@@ -6,6 +6,6 @@ pub mod control;
 pub mod dopri5;
 pub mod rk4;
 
-pub use control::{control_step, flight_step, flight_substeps, rk4_steps};
+pub use control::{control_step, flight_step, long_substeps, rk4_steps, water_step, Start};
 pub use dopri5::{Dopri5, Dopri5Stats};
 pub use rk4::rk4_step;

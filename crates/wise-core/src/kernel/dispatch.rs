@@ -8,7 +8,7 @@
 //! never does on its own): enabling `fma` lets LLVM use the wider registers and instructions but
 //! changes no rounding, so the two give the same bits (`tests/kernel_step.rs` checks it).
 
-use super::flight::{self, FlightConstants, LaneBlock};
+use super::flight::{self, FlightConstants, LaneBlock, Plan};
 use super::lanes::{F4, LANES, M4};
 use super::lanes32::{F8, LANES32, M8};
 use super::vector::Wide8;
@@ -146,40 +146,39 @@ impl FlightKernel {
     /// hull clear of it at every stage). A lane that is not good must be recomputed by the scalar
     /// path from its start state.
     pub fn step(&self, block: &LaneBlock<F4>, dt: f64, substeps: usize) -> ([F4; STATE_DIM], [bool; LANES]) {
-        let (y, good, _) = self.step_with(block, dt, substeps, false);
+        let (y, good, _) = self.step_with(block, dt, substeps, Plan::Physics);
         (y, good)
     }
 
-    /// [`FlightKernel::step`]; with `stay_clear`, the hull must stay clear of the water at every
-    /// stage for a lane to be good even where the kernel covers the water (the flight step of
-    /// [`crate::integrator::control`]). Also which lanes had the hull in the water by more than
-    /// [`super::CLEARANCE_MARGIN`] at a stage state.
+    /// [`FlightKernel::step`] checked as `plan` asks ([`flight::step_lanes`]: the flight step
+    /// and the water step of [`crate::integrator::control`]). Also which lanes the scalar path
+    /// too would fly again in the physics steps.
     pub fn step_with(
         &self,
         block: &LaneBlock<F4>,
         dt: f64,
         substeps: usize,
-        stay_clear: bool,
+        plan: Plan,
     ) -> ([F4; STATE_DIM], [bool; LANES], [bool; LANES]) {
-        let (y, good, wet) = match self.isa {
+        let (y, good, again) = match self.isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2Fma => {
                 #[allow(unsafe_code)]
                 // SAFETY: `Isa::Avx2Fma` is only ever stored by `with_isa`, after
                 // `is_x86_feature_detected!` found AVX2 and FMA on this CPU.
                 unsafe {
-                    step_avx2(&self.constants, &block.state, &block.controls, dt, substeps, stay_clear)
+                    step_avx2(&self.constants, &block.state, &block.controls, dt, substeps, plan)
                 }
             }
-            _ => step_baseline(&self.constants, &block.state, &block.controls, dt, substeps, stay_clear),
+            _ => step_baseline(&self.constants, &block.state, &block.controls, dt, substeps, plan),
         };
-        (y, good.to_bools(), wet.to_bools())
+        (y, good.to_bools(), again.to_bools())
     }
 
     /// [`FlightKernel::step`] with the derivative in f32 over [`LANES32`] craft (the state and
     /// the RK4 sums in f64, [`Precision::F32`]).
     pub fn step32(&self, block: &LaneBlock<F8>, dt: f64, substeps: usize) -> ([Wide8; STATE_DIM], [bool; LANES32]) {
-        let (y, good, _) = self.step32_with(block, dt, substeps, false);
+        let (y, good, _) = self.step32_with(block, dt, substeps, Plan::Physics);
         (y, good)
     }
 
@@ -189,21 +188,21 @@ impl FlightKernel {
         block: &LaneBlock<F8>,
         dt: f64,
         substeps: usize,
-        stay_clear: bool,
+        plan: Plan,
     ) -> ([Wide8; STATE_DIM], [bool; LANES32], [bool; LANES32]) {
-        let (y, good, wet) = match self.isa {
+        let (y, good, again) = match self.isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2Fma => {
                 #[allow(unsafe_code)]
                 // SAFETY: `Isa::Avx2Fma` is only ever stored by `with_isa`, after
                 // `is_x86_feature_detected!` found AVX2 and FMA on this CPU.
                 unsafe {
-                    step32_avx2(&self.constants, &block.state, &block.controls, dt, substeps, stay_clear)
+                    step32_avx2(&self.constants, &block.state, &block.controls, dt, substeps, plan)
                 }
             }
-            _ => step32_baseline(&self.constants, &block.state, &block.controls, dt, substeps, stay_clear),
+            _ => step32_baseline(&self.constants, &block.state, &block.controls, dt, substeps, plan),
         };
-        (y, good.to_bools(), wet.to_bools())
+        (y, good.to_bools(), again.to_bools())
     }
 }
 
@@ -216,9 +215,9 @@ fn step32_avx2(
     c: &[F8; 2],
     dt: f64,
     substeps: usize,
-    stay_clear: bool,
+    plan: Plan,
 ) -> ([Wide8; STATE_DIM], M8, M8) {
-    flight::step_lanes::<F8>(k, s, c, dt, substeps, stay_clear)
+    flight::step_lanes::<F8>(k, s, c, dt, substeps, plan)
 }
 
 /// [`flight::step_lanes`] in f32 compiled for the target's baseline.
@@ -229,9 +228,9 @@ fn step32_baseline(
     c: &[F8; 2],
     dt: f64,
     substeps: usize,
-    stay_clear: bool,
+    plan: Plan,
 ) -> ([Wide8; STATE_DIM], M8, M8) {
-    flight::step_lanes::<F8>(k, s, c, dt, substeps, stay_clear)
+    flight::step_lanes::<F8>(k, s, c, dt, substeps, plan)
 }
 
 /// [`flight::step_lanes`] compiled for AVX2 and FMA.
@@ -243,9 +242,9 @@ fn step_avx2(
     c: &[F4; 2],
     dt: f64,
     substeps: usize,
-    stay_clear: bool,
+    plan: Plan,
 ) -> ([F4; STATE_DIM], M4, M4) {
-    flight::step_lanes::<F4>(k, s, c, dt, substeps, stay_clear)
+    flight::step_lanes::<F4>(k, s, c, dt, substeps, plan)
 }
 
 /// [`flight::step_lanes`] compiled for the target's baseline.
@@ -256,7 +255,7 @@ fn step_baseline(
     c: &[F4; 2],
     dt: f64,
     substeps: usize,
-    stay_clear: bool,
+    plan: Plan,
 ) -> ([F4; STATE_DIM], M4, M4) {
-    flight::step_lanes::<F4>(k, s, c, dt, substeps, stay_clear)
+    flight::step_lanes::<F4>(k, s, c, dt, substeps, plan)
 }

@@ -373,11 +373,17 @@ fn actuator_paths<V: Vector>(k: &FlightConstants, y: &[V::Wide; STATE_DIM], c: &
     ]
 }
 
-/// Set the actuator entries of the lanes `y` to the paths' values `t` s into them.
+/// The throttle's and elevator's values `t` s into the paths, widened to the state's precision.
 #[inline(always)]
-fn set_actuators<V: Vector>(y: &mut [V::Wide; STATE_DIM], paths: &[LanePath<V>; 2], t: f64) {
-    y[THROTTLE] = paths[0].at(t).widen();
-    y[ELEVATOR] = paths[1].at(t).widen();
+fn actuators_at<V: Vector>(paths: &[LanePath<V>; 2], t: f64) -> [V::Wide; 2] {
+    [paths[0].at(t).widen(), paths[1].at(t).widen()]
+}
+
+/// Set the actuator entries of the lanes `y` to `values` (from [`actuators_at`]).
+#[inline(always)]
+fn set_actuators<W: Copy>(y: &mut [W; STATE_DIM], values: &[W; 2]) {
+    y[THROTTLE] = values[0];
+    y[ELEVATOR] = values[1];
 }
 
 /// `y + k·h` over every state entry.
@@ -390,15 +396,35 @@ fn axpy<W: Copy + std::ops::Add<Output = W> + std::ops::Mul<f64, Output = W>>(
     std::array::from_fn(|i| y[i] + k[i] * h)
 }
 
+/// Which of the control step's ways ([`crate::integrator::control`]) a kernel call flies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Plan {
+    /// The physics steps: a lane is good when its result is finite (and, where the kernel has no
+    /// water forces, its hull stayed clear of the water).
+    Physics,
+    /// The flight step: the hull must also stay clear of the water by [`CLEARANCE_MARGIN`] at
+    /// every stage state, even where the kernel covers the water.
+    Flight,
+    /// The water step: each RK4 step's error estimate must also be within
+    /// [`crate::integrator::control::WATER_STEP_TOLERANCE`] less [`WATER_ESTIMATE_BAND`].
+    Water,
+}
+
+/// Relative band about [`crate::integrator::control::WATER_STEP_TOLERANCE`] in which the kernel
+/// leaves the water step's decision to the scalar path: 1e-9, so that the kernel, whose
+/// derivatives can differ from the scalar's by a few ulp, keeps or refuses a lane's water step
+/// exactly as the scalar path decides (as [`CLEARANCE_MARGIN`] does for the flight step).
+pub const WATER_ESTIMATE_BAND: f64 = 1e-9;
+
 /// `substeps` RK4 steps of `dt` s from the lanes `s` under the commands `c` held over them
 /// ([`crate::integrator::rk4_steps`]'s arithmetic: the actuators on their exact paths), the
-/// state and the sums in f64 ([`Vector::Wide`]) and the derivative in the lanes' precision.
-/// Returns the lanes' new states and which lanes are good: every entry of the result finite and,
-/// where the kernel has no water forces or `stay_clear` asks it (the flight step,
-/// [`crate::integrator::control`]), the hull clear by [`CLEARANCE_MARGIN`] at every stage
-/// state. Lanes that are not good must be recomputed by the scalar path. Also which lanes had
-/// the hull in the water by more than [`CLEARANCE_MARGIN`] at a stage state (for a flight step,
-/// the lanes that the scalar path too would fly again in `substeps` steps).
+/// state and the sums in f64 ([`Vector::Wide`]) and the derivative in the lanes' precision,
+/// checked as `plan` asks. Returns the lanes' new states, which lanes are good (every entry of
+/// the result finite and `plan`'s checks met) and which lanes the scalar path too would fly
+/// again in the physics steps: for a flight step those whose hull went into the water by more
+/// than [`CLEARANCE_MARGIN`] at a stage state, for a water step those whose estimate is beyond
+/// the tolerance by more than [`WATER_ESTIMATE_BAND`]. The other lanes that are not good must be
+/// recomputed by the scalar path.
 #[inline(always)]
 pub fn step_lanes<V: Vector>(
     k: &FlightConstants,
@@ -406,27 +432,37 @@ pub fn step_lanes<V: Vector>(
     c: &[V; CONTROL_DIM],
     dt: f64,
     substeps: usize,
-    stay_clear: bool,
+    plan: Plan,
 ) -> ([V::Wide; STATE_DIM], V::Mask, V::Mask) {
+    use crate::integrator::control::WATER_STEP_TOLERANCE;
     let mut y = *s;
     let mut good = V::Mask::splat(true);
-    let mut wet = V::Mask::splat(false);
-    let check_clear = stay_clear || k.water.is_none();
+    let mut again = V::Mask::splat(false);
+    let check_clear = plan == Plan::Flight || k.water.is_none();
     // The four stages in one loop, so that the derivative is compiled once: stage i is evaluated
     // at y + kᵢ₋₁ · OFFSET[i−1] and weighs in by WEIGHT[i], summed as ((k₁ + 2k₂) + 2k₃) + k₄.
     const WEIGHT: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
     let offset = [0.5 * dt, 0.5 * dt, dt];
     for _ in 0..substeps {
+        // The paths at the step's two inner times, each taken once: stages 2 and 3 sit at dt/2,
+        // stage 4 and the step's end at dt.
         let paths = actuator_paths(k, &y, c);
+        let at = [actuators_at(&paths, 0.5 * dt), actuators_at(&paths, dt)];
         let mut stage = y;
         let mut sum = y;
+        let mut k4 = [V::splat(0.0); STATE_DIM];
         for i in 0..4 {
             let (d, clear, touched) = derivative(k, &stage.map(V::narrow), c);
-            let ki = d.map(V::widen);
             if check_clear {
                 good = good & clear;
             }
-            wet = wet | touched;
+            if plan == Plan::Flight {
+                again = again | touched;
+            }
+            if i == 3 {
+                k4 = d;
+            }
+            let ki = d.map(V::widen);
             sum = if i == 0 {
                 ki
             } else {
@@ -434,12 +470,30 @@ pub fn step_lanes<V: Vector>(
             };
             if i < 3 {
                 stage = axpy(&y, &ki, offset[i]);
-                set_actuators(&mut stage, &paths, offset[i]);
+                set_actuators(&mut stage, &at[i / 2]);
             }
         }
         let h = dt / 6.0;
         y = std::array::from_fn(|i| y[i] + sum[i] * h);
-        set_actuators(&mut y, &paths, dt);
+        set_actuators(&mut y, &at[1]);
+        if plan == Plan::Water {
+            // The embedded third-order estimate h/6 (k₄ − k₅), k₅ at the step's end
+            // (crate::integrator::control::rk4_error_estimate), against the tolerance on each
+            // body state; NaN is neither kept nor refused.
+            let (k5, _, _) = derivative(k, &y.map(V::narrow), c);
+            let mut within = V::Mask::splat(true);
+            let mut beyond = V::Mask::splat(false);
+            for j in 0..STATE_DIM {
+                let tol = WATER_STEP_TOLERANCE[j];
+                if tol.is_finite() {
+                    let e = ((k4[j] - k5[j]) * h).abs();
+                    within = within & e.le(V::splat(tol * (1.0 - WATER_ESTIMATE_BAND)));
+                    beyond = beyond | e.gt(V::splat(tol * (1.0 + WATER_ESTIMATE_BAND)));
+                }
+            }
+            good = good & within;
+            again = again | beyond;
+        }
         if !good.any() {
             break;
         }
@@ -447,7 +501,7 @@ pub fn step_lanes<V: Vector>(
     for v in &y {
         good = good & V::wide_is_finite(*v);
     }
-    (y, good, wet)
+    (y, good, again)
 }
 
 /// The lanes of one kernel call: states (f64) and commands in structure-of-arrays form, in the

@@ -243,10 +243,14 @@ fn schoenherr<V: Vector>(re: V, on: V::Mask) -> V {
     let (axis, inv_sqrt) = schoenherr_table();
     let last = (axis.n - 1) as f64;
     let f = ((re.ln() * std::f64::consts::LOG10_E - axis.start) / axis.step).clamp(0.0, last);
-    let node = |l: usize| (f.lane(l) as usize).min(axis.n - 2);
-    let lo = V::from_fn(|l| inv_sqrt[node(l)]);
-    let hi = V::from_fn(|l| inv_sqrt[node(l) + 1]);
-    let at = V::from_fn(|l| node(l) as f64);
+    // Each lane's node taken out of the vector once, for the two gathers and the fraction.
+    let mut node = [0usize; MAX_LANES];
+    for (l, n) in node.iter_mut().enumerate().take(V::LANES) {
+        *n = (f.lane(l) as usize).min(axis.n - 2);
+    }
+    let lo = V::from_fn(|l| inv_sqrt[node[l]]);
+    let hi = V::from_fn(|l| inv_sqrt[node[l] + 1]);
+    let at = V::from_fn(|l| node[l] as f64);
     let x = lo + (hi - lo) * (f - at);
     on.select(over(1.0, x * x), V::splat(0.0))
 }

@@ -7,7 +7,7 @@ use serde::Serialize;
 use crate::dynamics::{ForceBreakdown, Model, FORCE_NAMES};
 use crate::hydro::hull::clearance;
 use crate::integrator::control::FLIGHT_START_CLEARANCE;
-use crate::integrator::{flight_step, rk4_steps, Dopri5, Dopri5Stats};
+use crate::integrator::{flight_step, rk4_steps, water_step, Dopri5, Dopri5Stats};
 use crate::smooth::smoothstep;
 use crate::state::{earth_velocity, Controls, StateVector, ELEVATOR, H, STATE_NAMES, THETA, THROTTLE, X};
 
@@ -248,9 +248,11 @@ pub fn run_takeoff(model: &Model, spec: &TakeoffSpec) -> TakeoffResult {
                 let act = &model.craft.actuators;
                 let corners = &model.craft.keel_corners;
                 let clear = |y: &StateVector| clearance(corners, y) >= 0.0;
-                let flown = (clearance(corners, &s) >= FLIGHT_START_CLEARANCE)
-                    .then(|| flight_step(|_, y| f(y), &clear, act, &c, &s, dt, substeps))
-                    .flatten();
+                let flown = if clearance(corners, &s) >= FLIGHT_START_CLEARANCE {
+                    flight_step(|_, y| f(y), &clear, act, &c, &s, dt, substeps)
+                } else {
+                    water_step(|_, y| f(y), act, &c, &s, dt, substeps)
+                };
                 if let Some(next) = flown {
                     s = next;
                     samples.push(TakeoffSample {
