@@ -413,7 +413,10 @@ pub enum Plan {
 /// Relative band about [`crate::integrator::control::WATER_STEP_TOLERANCE`] in which the kernel
 /// leaves the water step's decision to the scalar path: 1e-9, so that the kernel, whose
 /// derivatives can differ from the scalar's by a few ulp, keeps or refuses a lane's water step
-/// exactly as the scalar path decides (as [`CLEARANCE_MARGIN`] does for the flight step).
+/// exactly as the scalar path decides (as [`CLEARANCE_MARGIN`] does for the flight step). In
+/// f32 the band is below the lanes' resolution and the f32 estimate decides: near the tolerance
+/// an f32 lane may keep a step that f64 refuses, or the reverse, within the single-precision
+/// gate that `tests/kernel_f32.rs` holds it to.
 pub const WATER_ESTIMATE_BAND: f64 = 1e-9;
 
 /// `substeps` RK4 steps of `dt` s from the lanes `s` under the commands `c` held over them
