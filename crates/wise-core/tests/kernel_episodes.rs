@@ -215,6 +215,34 @@ fn with_the_kernel_episodes_do_not_depend_on_threads_or_batch_size() {
     }
 }
 
+/// The derivative a kept water step leaves at a craft's state is the next step's first stage
+/// (crate docs of `kernel::flight::step_lanes`): a take-off batch that keeps it from step to
+/// step gives the same bits as one that must evaluate every first stage itself, a fresh batch
+/// restored from the first's snapshot before each of its steps, in both precisions, over the
+/// water run from rest and the climb.
+#[test]
+fn a_batch_that_keeps_its_end_derivatives_steps_as_one_without_them_to_the_bit() {
+    use wise_core::kernel::Precision;
+    let cfg = TaskConfig::load("takeoff_v1").unwrap();
+    let (n, steps) = (12, 700);
+    for precision in [Precision::F64, Precision::F32] {
+        let mut kept = batch(&cfg, n, 1, true);
+        kept.set_precision(precision);
+        for k in 0..steps {
+            let snap = kept.snapshot(None).unwrap();
+            let mut fresh = batch(&cfg, n, 1, true);
+            fresh.set_precision(precision);
+            fresh.restore(&snap, None).unwrap();
+            let actions: Vec<[f64; 2]> = (0..n).map(|i| takeoff_action(i, k)).collect();
+            kept.step(&actions).unwrap();
+            fresh.step(&actions).unwrap();
+            let (a, b): (Vec<CraftOutput>, Vec<CraftOutput>) =
+                (kept.outputs().copied().collect(), fresh.outputs().copied().collect());
+            assert_eq!(bits(&a), bits(&b), "{precision:?}: step {k}");
+        }
+    }
+}
+
 #[test]
 fn the_kernel_is_off_for_models_it_does_not_cover_and_on_by_default() {
     let cfg = task("ground_effect");

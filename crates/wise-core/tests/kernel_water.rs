@@ -12,7 +12,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use wise_core::hydro::{hydro_forces_sc, HydroForces};
 use wise_core::kernel::water::{forces, WaterConstants};
-use wise_core::kernel::{FlightKernel, F4, LANES};
+use wise_core::kernel::{FlightKernel, Plan, F4, LANES};
 use wise_core::state::{state, Controls, StateVector, H, THETA};
 use wise_core::{HydroMethod, Model};
 
@@ -208,6 +208,77 @@ fn wet_and_flying_lanes_do_not_depend_on_their_neighbours() {
             assert_eq!(lane(&mixed, m), lane(&flying, 0), "flying lane {m} beside a wet one");
         }
     }
+}
+
+/// Lane `l` of the kernel's result `y`, entry by entry as bits.
+fn bits(y: &[F4; wise_core::state::STATE_DIM], l: usize) -> Vec<u64> {
+    lane(y, l).iter().map(|v| v.to_bits()).collect()
+}
+
+/// The water step's end derivative (its k₅) as the next step's k₁: given to the kernel with
+/// the states it was evaluated at, every plan that may take it gives the same bits as a kernel
+/// that evaluates k₁ itself, through many water steps in a row (the engine keeps it per craft);
+/// a derivative that is not the state's moves the water and physics steps, so the kernel does
+/// take it there, and the flight step, which checks the clearance at k₁'s own evaluation,
+/// ignores it.
+#[test]
+fn a_water_steps_end_derivative_is_the_next_steps_first_stage_to_the_bit() {
+    let model = common::model(HydroMethod::Planing);
+    let kernel = FlightKernel::new(&model).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(31);
+    let (dt, substeps) = (2.0 * DT, 1);
+    let mut kept = 0;
+    for _ in 0..60 {
+        let (states, controls): (Vec<_>, Vec<_>) = (0..LANES).map(|_| wet_state(&model, &mut rng)).unzip();
+        let mut lanes = block(&states, &controls);
+        for _ in 0..10 {
+            let fresh = kernel.step_with(&lanes, dt, substeps, Plan::Water);
+            let end = fresh.end_derivative.expect("the water step evaluates its end");
+            kept += fresh.good.to_bools().iter().filter(|&&g| g).count();
+            lanes.state = fresh.state;
+            for plan in [Plan::Water, Plan::Physics, Plan::Flight] {
+                let (sub_dt, n) = if plan == Plan::Physics {
+                    (DT, SUBSTEPS)
+                } else {
+                    (dt, substeps)
+                };
+                let without = kernel.step_with(&lanes, sub_dt, n, plan);
+                let with = kernel.step_with(
+                    &wise_core::kernel::LaneBlock {
+                        derivative: Some(end),
+                        ..lanes
+                    },
+                    sub_dt,
+                    n,
+                    plan,
+                );
+                for l in 0..LANES {
+                    assert_eq!(bits(&with.state, l), bits(&without.state, l), "{plan:?}, lane {l}");
+                }
+                assert_eq!(with.good.to_bools(), without.good.to_bools(), "{plan:?}");
+                assert_eq!(with.again.to_bools(), without.again.to_bools(), "{plan:?}");
+                let wrong = kernel.step_with(
+                    &wise_core::kernel::LaneBlock {
+                        derivative: Some(end.map(|d| d * 1.5)),
+                        ..lanes
+                    },
+                    sub_dt,
+                    n,
+                    plan,
+                );
+                let moved = (0..LANES).any(|l| bits(&wrong.state, l) != bits(&without.state, l));
+                assert_eq!(moved, plan != Plan::Flight, "{plan:?} takes the derivative it is given");
+            }
+        }
+    }
+    // The random states heave and pitch hard, so most water steps are refused; both outcomes are
+    // met (the engine's test in tests/kernel_episodes.rs runs the smooth water run of take-offs).
+    let total = 60 * 10 * LANES;
+    println!("{kept} of {total} water steps kept");
+    assert!(
+        kept > 50 && kept < total,
+        "kept and refused water steps: {kept} of {total}"
+    );
 }
 
 #[test]

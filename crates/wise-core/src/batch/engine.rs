@@ -9,7 +9,9 @@ use crate::dynamics::{ForceBreakdown, Model};
 use crate::error::{Result, WiseError};
 use crate::hydro::hull::clearance;
 use crate::integrator::control::{control_step, long_substeps, Start, FLIGHT_START_CLEARANCE};
-use crate::kernel::{FlightKernel, Isa, LaneBlock, Plan, Precision, Regime, Vector, F4, F8, LANES, LANES32};
+use crate::kernel::{
+    FlightKernel, Isa, LaneBlock, LaneMask, LaneStep, Plan, Precision, Regime, Vector, F4, F8, LANES, LANES32,
+};
 use crate::state::{Controls, StateVector, CONTROL_DIM, STATE_DIM};
 use crate::variation::{RandomizeConfig, Variation};
 use crate::weather::{air_relative_velocity, Weather, WeatherConfig};
@@ -200,21 +202,53 @@ type Parts<'a, T, I> = (
     ),
 );
 
-/// What the parallel iteration over blocks yields: block number, ((((states, fault flags),
-/// streams), weather), variations), ((extras, inputs), the block's part of the sink).
+/// What the parallel iteration over blocks yields: block number, (((((states, fault flags),
+/// streams), weather), variations), known derivatives), ((extras, inputs), the block's part of
+/// the sink).
 type BlockParts<'a, T, I, S> = (
     usize,
     (
         (
             (
-                ((&'a mut [StateVector], &'a mut [bool]), &'a mut [ChaCha8Rng]),
-                &'a mut [Weather],
+                (
+                    ((&'a mut [StateVector], &'a mut [bool]), &'a mut [ChaCha8Rng]),
+                    &'a mut [Weather],
+                ),
+                &'a mut [Variation],
             ),
-            &'a mut [Variation],
+            &'a mut [Option<KnownDerivative>],
         ),
         ((&'a mut [T], &'a [I]), S),
     ),
 );
+
+/// ẏ at a craft's state as the SIMD kernel evaluated it at the end of a kept water step (its
+/// k₅, [`crate::kernel::flight::LaneStep::end_derivative`]), kept so that the craft's next
+/// kernel step takes it for its first k₁ instead of evaluating it again ("first same as last").
+/// It holds for the state it was evaluated at, whatever happened to the craft since: the
+/// kernel's derivative depends on the state alone (the model, its kernel and the precision are
+/// fixed, and [`BatchEngine::set_precision`] forgets every one), so a kernel step takes it only
+/// while the craft's state is that one to the bit, and a reset, a restored snapshot or a step
+/// on the scalar path that moves the state leaves it unused. The results are the same to the bit
+/// as without it (`tests/kernel_water.rs`).
+#[derive(Debug, Clone, Copy)]
+struct KnownDerivative {
+    /// The state, entry by entry as bits.
+    state: [u64; STATE_DIM],
+    /// ẏ there, in the kernel's precision (f32 values are held exactly).
+    derivative: [f64; STATE_DIM],
+}
+
+impl KnownDerivative {
+    fn bits(s: &StateVector) -> [u64; STATE_DIM] {
+        std::array::from_fn(|j| s[j].to_bits())
+    }
+
+    /// Whether it was evaluated at `s`.
+    fn holds_at(&self, s: &StateVector) -> bool {
+        self.state == Self::bits(s)
+    }
+}
 
 /// Where a staged step writes each craft's results as it finishes it, inside the same
 /// parallel pass: split by craft, so that each block of craft writes its own part. `()` is
@@ -251,6 +285,8 @@ struct Block<'a> {
     rngs: &'a mut [ChaCha8Rng],
     weather: &'a mut [Weather],
     variations: &'a mut [Variation],
+    /// The derivatives the kernel's last water steps left at the craft's states.
+    known: &'a mut [Option<KnownDerivative>],
     weather_config: Option<&'a WeatherConfig>,
     randomize: Option<&'a RandomizeConfig>,
 }
@@ -439,22 +475,35 @@ impl Stepper<'_> {
         used: usize,
         controls: &[Option<Controls>],
         (dt, substeps, plan): (f64, usize, Plan),
-        step: impl Fn(&FlightKernel, &LaneBlock<V>, f64, usize, Plan) -> ([V::Wide; STATE_DIM], [bool; L], [bool; L]),
+        step: impl Fn(&FlightKernel, &LaneBlock<V>, f64, usize, Plan) -> LaneStep<V>,
     ) -> Requeued {
         let kernel = self.kernel.expect("only called with a kernel");
         let craft = |l: usize| group[if l < used { l } else { 0 }];
         let command = |l: usize| controls[craft(l)].expect("a craft with commands");
         let states: [&StateVector; L] = std::array::from_fn(|l| &b.states[craft(l)]);
         let commands: [(f64, f64); L] = std::array::from_fn(|l| (command(l).throttle, command(l).elevator));
-        let lanes = LaneBlock::<V>::gather(&states, &commands);
-        let (y, good, again_mask) = step(kernel, &lanes, dt, substeps, plan);
+        let mut lanes = LaneBlock::<V>::gather(&states, &commands);
+        // Every lane's k₁ where the last water step left it at this state (the padding repeats
+        // lane 0); otherwise the kernel evaluates them all.
+        let known: [Option<&KnownDerivative>; L] =
+            std::array::from_fn(|l| b.known[craft(l)].as_ref().filter(|d| d.holds_at(states[l])));
+        if known.iter().all(Option::is_some) {
+            lanes.derivative = Some(std::array::from_fn(|j| {
+                V::from_fn(|l| known[l].map_or(f64::NAN, |d| d.derivative[j]))
+            }));
+        }
+        let r = step(kernel, &lanes, dt, substeps, plan);
         let requeue = plan != Plan::Physics && kernel.constants().covers_water();
         let mut again = Requeued::default();
-        for l in 0..used {
-            let k = group[l];
-            if good[l] {
-                b.states[k] = StateVector::from_fn(|j, _| V::wide_lane(y[j], l));
-            } else if requeue && again_mask[l] {
+        for (l, &k) in group.iter().enumerate().take(used) {
+            if r.good.lane(l) {
+                let state = StateVector::from_fn(|j, _| V::wide_lane(r.state[j], l));
+                b.known[k] = r.end_derivative.map(|d| KnownDerivative {
+                    state: KnownDerivative::bits(&state),
+                    derivative: std::array::from_fn(|j| d[j].lane(l)),
+                });
+                b.states[k] = state;
+            } else if requeue && r.again.lane(l) {
                 again.craft[again.len] = k;
                 again.len += 1;
             } else {
@@ -567,6 +616,8 @@ pub struct BatchEngine {
     use_kernel: bool,
     /// The kernel's precision (default f64).
     precision: Precision,
+    /// Per craft, the derivative the kernel's last water step left at its state.
+    known: Vec<Option<KnownDerivative>>,
 }
 
 impl std::fmt::Debug for BatchEngine {
@@ -641,6 +692,7 @@ impl BatchEngine {
             kernel: FlightKernel::new(&model),
             use_kernel: true,
             precision: Precision::F64,
+            known: vec![None; n],
             model,
             config,
             pool,
@@ -709,6 +761,9 @@ impl BatchEngine {
     /// both, and the scalar path is f64 always. A craft's trajectory still depends only on its
     /// own state, seed and actions.
     pub fn set_precision(&mut self, precision: Precision) {
+        if precision != self.precision {
+            self.known.fill(None);
+        }
         self.precision = precision;
     }
 
@@ -1059,8 +1114,9 @@ impl BatchEngine {
         let rngs = &mut self.rngs[start..end];
         let weather = &mut self.weather[start..end];
         let variations = &mut self.variations[start..end];
+        let known = &mut self.known[start..end];
         let one =
-            |(i, (((((states, faulted), rngs), weather), variations), ((extra, inputs), mut part))): BlockParts<
+            |(i, ((((((states, faulted), rngs), weather), variations), known), ((extra, inputs), mut part))): BlockParts<
                 '_,
                 T,
                 I,
@@ -1073,6 +1129,7 @@ impl BatchEngine {
                     rngs,
                     weather,
                     variations,
+                    known,
                     weather_config,
                     randomize,
                 };
@@ -1085,6 +1142,7 @@ impl BatchEngine {
                 .zip(rngs.chunks_mut(len))
                 .zip(weather.chunks_mut(len))
                 .zip(variations.chunks_mut(len))
+                .zip(known.chunks_mut(len))
                 .zip(extra.chunks_mut(len).zip(inputs.chunks(len)).zip(parts))
                 .enumerate()
                 .for_each(one);
@@ -1096,6 +1154,7 @@ impl BatchEngine {
                     .zip(rngs.par_chunks_mut(len))
                     .zip(weather.par_chunks_mut(len))
                     .zip(variations.par_chunks_mut(len))
+                    .zip(known.par_chunks_mut(len))
                     .zip(extra.par_chunks_mut(len).zip(inputs.par_chunks(len)).zip(parts))
                     .enumerate()
                     .for_each(one);

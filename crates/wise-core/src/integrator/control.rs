@@ -24,6 +24,10 @@
 //!   formulas): y₁ − ŷ₁ = h/6 (k₄ − k₅), an overestimate of RK4's own error. Through a water impact
 //!   or porpoising it refuses the step and the physics steps are flown; on a smooth planing run
 //!   it keeps nearly every step (the step study: 98–99 % of the water run of a take-off).
+//!   The SIMD kernel keeps each craft's k₅ of a kept water step for the next control step's k₁
+//!   (the same value: the body's derivative depends on the state alone), so that there a water
+//!   step after a kept one costs four evaluations ([`crate::kernel::flight::step_lanes`]); this
+//!   scalar path, the reference, evaluates every k₁.
 //!
 //! Otherwise, or over a sea (whose surface is not the calm plane these tests measure from), the
 //! control step is flown in `substeps` steps of `dt` from its start.

@@ -8,9 +8,9 @@
 //! never does on its own): enabling `fma` lets LLVM use the wider registers and instructions but
 //! changes no rounding, so the two give the same bits (`tests/kernel_step.rs` checks it).
 
-use super::flight::{self, FlightConstants, LaneBlock, Plan};
-use super::lanes::{F4, LANES, M4};
-use super::lanes32::{F8, LANES32, M8};
+use super::flight::{self, FlightConstants, LaneBlock, LaneStep, Plan};
+use super::lanes::{F4, LANES};
+use super::lanes32::{F8, LANES32};
 use super::vector::Wide8;
 use crate::dynamics::Model;
 use crate::error::{Result, WiseError};
@@ -146,116 +146,75 @@ impl FlightKernel {
     /// hull clear of it at every stage). A lane that is not good must be recomputed by the scalar
     /// path from its start state.
     pub fn step(&self, block: &LaneBlock<F4>, dt: f64, substeps: usize) -> ([F4; STATE_DIM], [bool; LANES]) {
-        let (y, good, _) = self.step_with(block, dt, substeps, Plan::Physics);
-        (y, good)
+        let r = self.step_with(block, dt, substeps, Plan::Physics);
+        (r.state, r.good.to_bools())
     }
 
     /// [`FlightKernel::step`] checked as `plan` asks ([`flight::step_lanes`]: the flight step
-    /// and the water step of [`crate::integrator::control`]). Also which lanes the scalar path
-    /// too would fly again in the physics steps.
-    pub fn step_with(
-        &self,
-        block: &LaneBlock<F4>,
-        dt: f64,
-        substeps: usize,
-        plan: Plan,
-    ) -> ([F4; STATE_DIM], [bool; LANES], [bool; LANES]) {
-        let (y, good, again) = match self.isa {
+    /// and the water step of [`crate::integrator::control`], `block.derivative` standing for the
+    /// first k₁ where the plan allows). Also which lanes the scalar path too would fly again in
+    /// the physics steps, and the derivative at the new states when the plan evaluated it.
+    pub fn step_with(&self, block: &LaneBlock<F4>, dt: f64, substeps: usize, plan: Plan) -> LaneStep<F4> {
+        match self.isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2Fma => {
                 #[allow(unsafe_code)]
                 // SAFETY: `Isa::Avx2Fma` is only ever stored by `with_isa`, after
                 // `is_x86_feature_detected!` found AVX2 and FMA on this CPU.
                 unsafe {
-                    step_avx2(&self.constants, &block.state, &block.controls, dt, substeps, plan)
+                    step_avx2(&self.constants, block, dt, substeps, plan)
                 }
             }
-            _ => step_baseline(&self.constants, &block.state, &block.controls, dt, substeps, plan),
-        };
-        (y, good.to_bools(), again.to_bools())
+            _ => step_baseline(&self.constants, block, dt, substeps, plan),
+        }
     }
 
     /// [`FlightKernel::step`] with the derivative in f32 over [`LANES32`] craft (the state and
     /// the RK4 sums in f64, [`Precision::F32`]).
     pub fn step32(&self, block: &LaneBlock<F8>, dt: f64, substeps: usize) -> ([Wide8; STATE_DIM], [bool; LANES32]) {
-        let (y, good, _) = self.step32_with(block, dt, substeps, Plan::Physics);
-        (y, good)
+        let r = self.step32_with(block, dt, substeps, Plan::Physics);
+        (r.state, r.good.to_bools())
     }
 
     /// [`FlightKernel::step_with`] in f32 ([`FlightKernel::step32`]).
-    pub fn step32_with(
-        &self,
-        block: &LaneBlock<F8>,
-        dt: f64,
-        substeps: usize,
-        plan: Plan,
-    ) -> ([Wide8; STATE_DIM], [bool; LANES32], [bool; LANES32]) {
-        let (y, good, again) = match self.isa {
+    pub fn step32_with(&self, block: &LaneBlock<F8>, dt: f64, substeps: usize, plan: Plan) -> LaneStep<F8> {
+        match self.isa {
             #[cfg(target_arch = "x86_64")]
             Isa::Avx2Fma => {
                 #[allow(unsafe_code)]
                 // SAFETY: `Isa::Avx2Fma` is only ever stored by `with_isa`, after
                 // `is_x86_feature_detected!` found AVX2 and FMA on this CPU.
                 unsafe {
-                    step32_avx2(&self.constants, &block.state, &block.controls, dt, substeps, plan)
+                    step32_avx2(&self.constants, block, dt, substeps, plan)
                 }
             }
-            _ => step32_baseline(&self.constants, &block.state, &block.controls, dt, substeps, plan),
-        };
-        (y, good.to_bools(), again.to_bools())
+            _ => step32_baseline(&self.constants, block, dt, substeps, plan),
+        }
     }
 }
 
 /// [`flight::step_lanes`] in f32 compiled for AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn step32_avx2(
-    k: &FlightConstants,
-    s: &[Wide8; STATE_DIM],
-    c: &[F8; 2],
-    dt: f64,
-    substeps: usize,
-    plan: Plan,
-) -> ([Wide8; STATE_DIM], M8, M8) {
-    flight::step_lanes::<F8>(k, s, c, dt, substeps, plan)
+fn step32_avx2(k: &FlightConstants, b: &LaneBlock<F8>, dt: f64, substeps: usize, plan: Plan) -> LaneStep<F8> {
+    flight::step_lanes::<F8>(k, &b.state, &b.controls, b.derivative.as_ref(), dt, substeps, plan)
 }
 
 /// [`flight::step_lanes`] in f32 compiled for the target's baseline.
 #[inline(never)]
-fn step32_baseline(
-    k: &FlightConstants,
-    s: &[Wide8; STATE_DIM],
-    c: &[F8; 2],
-    dt: f64,
-    substeps: usize,
-    plan: Plan,
-) -> ([Wide8; STATE_DIM], M8, M8) {
-    flight::step_lanes::<F8>(k, s, c, dt, substeps, plan)
+fn step32_baseline(k: &FlightConstants, b: &LaneBlock<F8>, dt: f64, substeps: usize, plan: Plan) -> LaneStep<F8> {
+    flight::step_lanes::<F8>(k, &b.state, &b.controls, b.derivative.as_ref(), dt, substeps, plan)
 }
 
 /// [`flight::step_lanes`] compiled for AVX2 and FMA.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
-fn step_avx2(
-    k: &FlightConstants,
-    s: &[F4; STATE_DIM],
-    c: &[F4; 2],
-    dt: f64,
-    substeps: usize,
-    plan: Plan,
-) -> ([F4; STATE_DIM], M4, M4) {
-    flight::step_lanes::<F4>(k, s, c, dt, substeps, plan)
+fn step_avx2(k: &FlightConstants, b: &LaneBlock<F4>, dt: f64, substeps: usize, plan: Plan) -> LaneStep<F4> {
+    flight::step_lanes::<F4>(k, &b.state, &b.controls, b.derivative.as_ref(), dt, substeps, plan)
 }
 
 /// [`flight::step_lanes`] compiled for the target's baseline.
 #[inline(never)]
-fn step_baseline(
-    k: &FlightConstants,
-    s: &[F4; STATE_DIM],
-    c: &[F4; 2],
-    dt: f64,
-    substeps: usize,
-    plan: Plan,
-) -> ([F4; STATE_DIM], M4, M4) {
-    flight::step_lanes::<F4>(k, s, c, dt, substeps, plan)
+fn step_baseline(k: &FlightConstants, b: &LaneBlock<F4>, dt: f64, substeps: usize, plan: Plan) -> LaneStep<F4> {
+    flight::step_lanes::<F4>(k, &b.state, &b.controls, b.derivative.as_ref(), dt, substeps, plan)
 }

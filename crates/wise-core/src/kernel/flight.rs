@@ -419,29 +419,55 @@ pub enum Plan {
 /// gate that `tests/kernel_f32.rs` holds it to.
 pub const WATER_ESTIMATE_BAND: f64 = 1e-9;
 
+/// What one kernel call ([`step_lanes`]) gives back: the lanes' new states, which lanes are
+/// good, which the scalar path too would fly again in the physics steps, and the derivative at
+/// the new states when the call evaluated it.
+#[derive(Debug, Clone, Copy)]
+pub struct LaneStep<V: Vector> {
+    /// The lanes' new states.
+    pub state: [V::Wide; STATE_DIM],
+    /// Lanes whose result is finite and met the plan's checks.
+    pub good: V::Mask,
+    /// Lanes the scalar path too would fly again in the physics steps ([`step_lanes`]).
+    pub again: V::Mask,
+    /// ẏ at `state` (the water step's k₅ = f(t + h, y₁) of its last RK4 step, which is the next
+    /// step's k₁, "first same as last"); `None` for the other plans. Meaningful in the good lanes.
+    pub end_derivative: Option<[V; STATE_DIM]>,
+}
+
 /// `substeps` RK4 steps of `dt` s from the lanes `s` under the commands `c` held over them
 /// ([`crate::integrator::rk4_steps`]'s arithmetic: the actuators on their exact paths), the
 /// state and the sums in f64 ([`Vector::Wide`]) and the derivative in the lanes' precision,
-/// checked as `plan` asks. Returns the lanes' new states, which lanes are good (every entry of
-/// the result finite and `plan`'s checks met) and which lanes the scalar path too would fly
-/// again in the physics steps: for a flight step those whose hull went into the water by more
-/// than [`CLEARANCE_MARGIN`] at a stage state, for a water step those whose estimate is beyond
-/// the tolerance by more than [`WATER_ESTIMATE_BAND`]. The other lanes that are not good must be
-/// recomputed by the scalar path.
+/// checked as `plan` asks. Returns ([`LaneStep`]) the lanes' new states, which lanes are good
+/// (every entry of the result finite and `plan`'s checks met) and which lanes the scalar path too
+/// would fly again in the physics steps: for a flight step those whose hull went into the water
+/// by more than [`CLEARANCE_MARGIN`] at a stage state, for a water step those whose estimate is
+/// beyond the tolerance by more than [`WATER_ESTIMATE_BAND`]. The other lanes that are not good
+/// must be recomputed by the scalar path.
+///
+/// `start_derivative`, when given, is ẏ at `s` (a water step's [`LaneStep::end_derivative`] for
+/// these states): it stands for the first RK4 step's k₁ unless the plan checks the clearance at
+/// every stage (the flight step, or a kernel without the water's forces), which needs k₁'s own
+/// evaluation. The derivative depends on the state alone (the commands enter only the
+/// actuators' rates, which the exact paths replace), so the result is the same to the bit.
+/// Within a water step of several RK4 steps each step's k₅ is the next one's k₁ the same way.
 #[inline(always)]
 pub fn step_lanes<V: Vector>(
     k: &FlightConstants,
     s: &[V::Wide; STATE_DIM],
     c: &[V; CONTROL_DIM],
+    start_derivative: Option<&[V; STATE_DIM]>,
     dt: f64,
     substeps: usize,
     plan: Plan,
-) -> ([V::Wide; STATE_DIM], V::Mask, V::Mask) {
+) -> LaneStep<V> {
     use crate::integrator::control::WATER_STEP_TOLERANCE;
     let mut y = *s;
     let mut good = V::Mask::splat(true);
     let mut again = V::Mask::splat(false);
     let check_clear = plan == Plan::Flight || k.water.is_none();
+    let mut known = start_derivative.filter(|_| !check_clear).copied();
+    let mut end_derivative = None;
     // The four stages in one loop, so that the derivative is compiled once: stage i is evaluated
     // at y + kᵢ₋₁ · OFFSET[i−1] and weighs in by WEIGHT[i], summed as ((k₁ + 2k₂) + 2k₃) + k₄.
     const WEIGHT: [f64; 4] = [1.0, 2.0, 2.0, 1.0];
@@ -455,13 +481,20 @@ pub fn step_lanes<V: Vector>(
         let mut sum = y;
         let mut k4 = [V::splat(0.0); STATE_DIM];
         for i in 0..4 {
-            let (d, clear, touched) = derivative(k, &stage.map(V::narrow), c);
-            if check_clear {
-                good = good & clear;
-            }
-            if plan == Plan::Flight {
-                again = again | touched;
-            }
+            let given = if i == 0 { known.take() } else { None };
+            let d = match given {
+                Some(d) => d,
+                None => {
+                    let (d, clear, touched) = derivative(k, &stage.map(V::narrow), c);
+                    if check_clear {
+                        good = good & clear;
+                    }
+                    if plan == Plan::Flight {
+                        again = again | touched;
+                    }
+                    d
+                }
+            };
             if i == 3 {
                 k4 = d;
             }
@@ -496,6 +529,10 @@ pub fn step_lanes<V: Vector>(
             }
             good = good & within;
             again = again | beyond;
+            if !check_clear {
+                known = Some(k5);
+            }
+            end_derivative = Some(k5);
         }
         if !good.any() {
             break;
@@ -504,7 +541,12 @@ pub fn step_lanes<V: Vector>(
     for v in &y {
         good = good & V::wide_is_finite(*v);
     }
-    (y, good, again)
+    LaneStep {
+        state: y,
+        good,
+        again,
+        end_derivative,
+    }
 }
 
 /// The lanes of one kernel call: states (f64) and commands in structure-of-arrays form, in the
@@ -515,6 +557,9 @@ pub struct LaneBlock<V: Vector> {
     pub state: [V::Wide; STATE_DIM],
     /// `controls[0]`: throttle commands; `controls[1]`: elevator commands, rad.
     pub controls: [V; CONTROL_DIM],
+    /// ẏ at `state`, when the caller knows it (a water step's [`LaneStep::end_derivative`]);
+    /// `None` from [`LaneBlock::gather`]. See [`step_lanes`].
+    pub derivative: Option<[V; STATE_DIM]>,
 }
 
 impl<V: Vector> LaneBlock<V> {
@@ -527,6 +572,7 @@ impl<V: Vector> LaneBlock<V> {
         LaneBlock {
             state: std::array::from_fn(|j| V::wide_from_fn(|l| states[l][j])),
             controls: [V::from_fn(|l| controls[l].0), V::from_fn(|l| controls[l].1)],
+            derivative: None,
         }
     }
 

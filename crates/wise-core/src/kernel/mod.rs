@@ -25,7 +25,7 @@ pub mod vector;
 pub mod water;
 
 pub use dispatch::{FlightKernel, Isa, Precision};
-pub use flight::{FlightConstants, LaneBlock, Plan, Regime, CLEARANCE_MARGIN, WATER_ESTIMATE_BAND};
+pub use flight::{FlightConstants, LaneBlock, LaneStep, Plan, Regime, CLEARANCE_MARGIN, WATER_ESTIMATE_BAND};
 pub use lanes::{F4, LANES, M4};
 pub use lanes32::{F8, LANES32, M8};
 pub use vector::{LaneMask, Vector, Wide8};
