@@ -23,7 +23,10 @@ the same seeds, so all of them fly exactly the same episodes and only the steppi
   lazily) against ``WiseVectorEnv`` on the same episodes, 2 threads, at N = 256 (the training
   batch of the configs) and at N.
 
-Every contender is run once per repeat, in turn, and the table gives medians over repeats.
+Every contender is run once per repeat, in turn, and the table gives medians over repeats; a
+ratio is the median over repeats of the ratio within each, its two sides timed one after the
+other (``PAIRED_ORDER``), so that the host's drift between repeats (these machines are shared)
+does not enter it.
 
     python benchmarks/bench_envs.py [--num-envs 4096] [--repeats 3] [--tasks takeoff_v1,ground_effect]
         [--markdown FILE] [--json FILE] [--binary target/release/examples/task_replay]
@@ -58,6 +61,21 @@ ROOT = Path(__file__).resolve().parent.parent
 #: The registered id of each task file, for the single-env rows.
 TASK_IDS = {name: task_id for task_id, name in TASKS.items()}
 CARTPOLE_STEPS = 500
+#: The order in which each repeat times a task's contenders (side, threads): the two sides of
+#: each ratio the targets name next to each other (pure Rust writing the outputs, the Python
+#: layer on one thread, then on two, pure Rust on two), then the others.
+PAIRED_ORDER = [
+    ("rust_outputs", 1),
+    ("python", 1),
+    ("python", 2),
+    ("rust_outputs", 2),
+    ("rust", 1),
+    ("rust", 2),
+    ("scalar", 1),
+    ("scalar", 2),
+    ("f32", 1),
+    ("f32", 2),
+]
 
 
 def record(task: str, n: int) -> np.ndarray:
@@ -134,8 +152,9 @@ def time_cartpole(name: str, env: gym.vector.VectorEnv, actions: np.ndarray) -> 
     return time.perf_counter() - t0
 
 
-def single_env_rows(task: str, repeats: int) -> tuple[float, float]:
-    """(µs per ``gym.make`` env step, µs per ``Simulator.step`` at N = 1) on one PID episode."""
+def single_env_rows(task: str, repeats: int) -> tuple[float, float, float]:
+    """(µs per ``gym.make`` env step, µs per ``Simulator.step`` at N = 1, the median of their ratio
+    within each repeat) on one PID episode."""
     actions = record(task, 1)[:, 0]
     env = gym.make(TASK_IDS[task])
     obs, _ = env.reset(seed=0)
@@ -164,16 +183,17 @@ def single_env_rows(task: str, repeats: int) -> tuple[float, float]:
             sim.step(c)
         sim_times.append(time.perf_counter() - t0)
     env.close()
-    return statistics.median(env_times) / length * 1e6, statistics.median(sim_times) / length * 1e6
+    ratio = statistics.median(e / s for e, s in zip(env_times, sim_times, strict=True))
+    return statistics.median(env_times) / length * 1e6, statistics.median(sim_times) / length * 1e6, ratio
 
 
 #: The batch the training configs step (``n_envs`` in ``training/configs/ppo.yml``).
 SB3_TRAINING_ENVS = 256
 
 
-def sb3_rows(task: str, sizes: list[int], repeats: int) -> dict[int, tuple[float, float]]:
-    """{N: (WiseVectorEnv env-steps/s, WiseVecEnv env-steps/s)} on the PID's episodes at each N,
-    2 threads, the two timed in turn each repeat."""
+def sb3_rows(task: str, sizes: list[int], repeats: int) -> dict[int, tuple[float, float, float]]:
+    """{N: (WiseVectorEnv env-steps/s, WiseVecEnv env-steps/s, the median of their ratio within
+    each repeat)} on the PID's episodes at each N, 2 threads, the two timed in turn each repeat."""
     out = {}
     for size in sizes:
         actions = record(task, size)
@@ -184,7 +204,8 @@ def sb3_rows(task: str, sizes: list[int], repeats: int) -> dict[int, tuple[float
             gym_times.append(time_env(gym_env, actions))
             sb3_times.append(time_sb3(sb3_env, actions))
         steps = len(actions) * size
-        out[size] = (steps / statistics.median(gym_times), steps / statistics.median(sb3_times))
+        ratio = statistics.median(g / b for g, b in zip(gym_times, sb3_times, strict=True))
+        out[size] = (steps / statistics.median(gym_times), steps / statistics.median(sb3_times), ratio)
         gym_env.close()
         sb3_env.close()
     return out
@@ -224,18 +245,23 @@ def main() -> int:
             env._batch.set_kernel(False)
         kernel_isa = next(iter(envs.values()))._batch.kernel
         times: dict[tuple[str, str, int], list[float]] = {}
+
+        def timed(task: str, side: str, threads: int) -> float:
+            path = Path(tmp) / f"{task}.f32"
+            if side == "python":
+                return time_env(envs[(task, threads)], recorded[task])
+            if side == "scalar":
+                return time_env(scalar_envs[(task, threads)], recorded[task])
+            if side == "f32":
+                return time_env(f32_envs[(task, threads)], recorded[task])
+            return time_rust(args.binary, task, path, n, threads, outputs=side == "rust_outputs")
+
         for _ in range(repeats):
-            for (task, threads), env in envs.items():
-                path = Path(tmp) / f"{task}.f32"
-                times.setdefault((task, "python", threads), []).append(time_env(env, recorded[task]))
-                scalar = time_env(scalar_envs[(task, threads)], recorded[task])
-                times.setdefault((task, "scalar", threads), []).append(scalar)
-                single_precision = time_env(f32_envs[(task, threads)], recorded[task])
-                times.setdefault((task, "f32", threads), []).append(single_precision)
-                rust = time_rust(args.binary, task, path, n, threads, outputs=False)
-                times.setdefault((task, "rust", threads), []).append(rust)
-                rust = time_rust(args.binary, task, path, n, threads, outputs=True)
-                times.setdefault((task, "rust_outputs", threads), []).append(rust)
+            for task in tasks:
+                # The two sides of each ratio one after the other: the host's speed drifts over
+                # seconds, and a ratio is taken within each repeat (`ratio` below).
+                for side, threads in PAIRED_ORDER:
+                    times.setdefault((task, side, threads), []).append(timed(task, side, threads))
             for name, env in poles.items():
                 pole_times[name].append(time_cartpole(name, env, pole_actions))
     single = {task: single_env_rows(task, repeats) for task in tasks}
@@ -244,6 +270,11 @@ def main() -> int:
 
     def rate(task: str, side: str, threads: int) -> float:
         return len(recorded[task]) * n / statistics.median(times[(task, side, threads)])
+
+    def ratio(task: str, a: tuple[str, int], b: tuple[str, int]) -> float:
+        """Rate of ``a`` over rate of ``b``: the median over repeats of the ratio within each."""
+        ta, tb = times[(task, *a)], times[(task, *b)]
+        return statistics.median(y / x for x, y in zip(ta, tb, strict=True))
 
     pole_rates = {k: CARTPOLE_STEPS * n / statistics.median(v) for k, v in pole_times.items()}
     lines = [
@@ -266,12 +297,14 @@ def main() -> int:
             py, rs = rate(task, "python", threads), rate(task, "rust", threads)
             ro = rate(task, "rust_outputs", threads)
             sc = rate(task, "scalar", threads)
-            scaling = f"{py / rate(task, 'python', 1):.2f}" if threads == 2 else ""
-            cells = [TASK_IDS[task], str(threads), f"{py:,.0f}", f"{sc:,.0f}", f"{py / sc:.2f}"]
-            cells += [f"{rs:,.0f}", f"{ro:,.0f}", f"{py / ro:.3f}", scaling]
+            kernel_gain = ratio(task, ("python", threads), ("scalar", threads))
+            layer = ratio(task, ("python", threads), ("rust_outputs", threads))
+            scaling = ratio(task, ("python", 2), ("python", 1))
+            cells = [TASK_IDS[task], str(threads), f"{py:,.0f}", f"{sc:,.0f}", f"{kernel_gain:.2f}"]
+            cells += [f"{rs:,.0f}", f"{ro:,.0f}", f"{layer:.3f}", f"{scaling:.2f}" if threads == 2 else ""]
             cells += [f"{py / r:.2f}" if threads == 2 else "" for r in pole_rates.values()]
             f32 = rate(task, "f32", threads)
-            cells += [f"{f32:,.0f}", f"{f32 / py:.2f}"]
+            cells += [f"{f32:,.0f}", f"{ratio(task, ('f32', threads), ('python', threads)):.2f}"]
             cells += [f"{f32 / r:.2f}" if threads == 2 else "" for r in pole_rates.values()]
             lines.append("| " + " | ".join(cells) + " |")
             results["tasks"][task][f"threads_{threads}"] = {
@@ -280,7 +313,10 @@ def main() -> int:
                 "python_scalar": sc,
                 "rust": rs,
                 "rust_outputs": ro,
+                "python_over_rust_outputs": layer,
             }
+            if threads == 2:
+                results["tasks"][task]["two_threads_over_one"] = scaling
     lines += ["", f"CartPole at N = {n} (random actions), env-steps per second:", ""]
     lines += ["| env | env-steps/s |", "|---|---|"]
     lines += [f"| {k} | {v:,.0f} |" for k, v in pole_rates.items()]
@@ -293,8 +329,8 @@ def main() -> int:
         "| task | gym.make env step (µs) | Simulator.step, N = 1 (µs) | env / Simulator |",
         "|---|---|---|---|",
     ]
-    for task, (env_us, sim_us) in single.items():
-        lines.append(f"| {TASK_IDS[task]} | {env_us:.2f} | {sim_us:.2f} | {env_us / sim_us:.2f} |")
+    for task, (env_us, sim_us, env_over_sim) in single.items():
+        lines.append(f"| {TASK_IDS[task]} | {env_us:.2f} | {sim_us:.2f} | {env_over_sim:.2f} |")
         results["tasks"][task]["single_env_us"] = env_us
         results["tasks"][task]["simulator_n1_us"] = sim_us
     lines += [
@@ -306,9 +342,9 @@ def main() -> int:
         "|---|---|---|---|---|",
     ]
     for task, by_n in sb3.items():
-        for size, (gym_rate, sb3_rate) in by_n.items():
+        for size, (gym_rate, sb3_rate, sb3_over_gym) in by_n.items():
             cells = [TASK_IDS[task], str(size), f"{gym_rate:,.0f}", f"{sb3_rate:,.0f}"]
-            lines.append("| " + " | ".join(cells + [f"{sb3_rate / gym_rate:.2f}"]) + " |")
+            lines.append("| " + " | ".join(cells + [f"{sb3_over_gym:.2f}"]) + " |")
             results["tasks"][task][f"sb3_n{size}"] = {"gymnasium": gym_rate, "sb3": sb3_rate}
     table = "\n".join(lines)
     print(table)
