@@ -230,7 +230,7 @@ type BlockParts<'a, T, I, S> = (
 /// fixed, and [`BatchEngine::set_precision`] forgets every one), so a kernel step takes it only
 /// while the craft's state is that one to the bit, and a reset, a restored snapshot or a step
 /// on the scalar path that moves the state leaves it unused. The results are the same to the bit
-/// as without it (`tests/kernel_water.rs`).
+/// as without it (`tests/kernel_water.rs`, `tests/kernel_episodes.rs`).
 #[derive(Debug, Clone, Copy)]
 struct KnownDerivative {
     /// The state, entry by entry as bits.
