@@ -12,7 +12,7 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use wise_core::hydro::{hydro_forces_sc, HydroForces};
 use wise_core::kernel::water::{forces, WaterConstants};
-use wise_core::kernel::{FlightKernel, Plan, F4, LANES};
+use wise_core::kernel::{FlightKernel, LaneBlock, Plan, F4, LANES};
 use wise_core::state::{state, Controls, StateVector, H, THETA};
 use wise_core::{HydroMethod, Model};
 
@@ -244,7 +244,7 @@ fn a_water_steps_end_derivative_is_the_next_steps_first_stage_to_the_bit() {
                 };
                 let without = kernel.step_with(&lanes, sub_dt, n, plan);
                 let with = kernel.step_with(
-                    &wise_core::kernel::LaneBlock {
+                    &LaneBlock {
                         derivative: Some(end),
                         ..lanes
                     },
@@ -258,7 +258,7 @@ fn a_water_steps_end_derivative_is_the_next_steps_first_stage_to_the_bit() {
                 assert_eq!(with.good.to_bools(), without.good.to_bools(), "{plan:?}");
                 assert_eq!(with.again.to_bools(), without.again.to_bools(), "{plan:?}");
                 let wrong = kernel.step_with(
-                    &wise_core::kernel::LaneBlock {
+                    &LaneBlock {
                         derivative: Some(end.map(|d| d * 1.5)),
                         ..lanes
                     },
